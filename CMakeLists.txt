@@ -1,0 +1,51 @@
+cmake_minimum_required(VERSION 3.20)
+project(formbench VERSION 0.1.0 LANGUAGES CXX)
+
+# Tests, tools and benchmarks build only when formbench is the top-level project.
+set(FORMBENCH_TOP_LEVEL OFF)
+if(CMAKE_SOURCE_DIR STREQUAL PROJECT_SOURCE_DIR)
+  set(FORMBENCH_TOP_LEVEL ON)
+endif()
+option(FORMBENCH_BUILD_TESTS "Build the GoogleTest suite" ${FORMBENCH_TOP_LEVEL})
+option(FORMBENCH_EXPENSIVE_CHECKS "Enable expensive postconditions (brute-force checks)" OFF)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(CGAL REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(fmt REQUIRED)
+find_package(Threads REQUIRED)
+find_package(PkgConfig REQUIRED)
+
+# Warnings for formbench's own targets.
+add_library(formbench_warnings INTERFACE)
+target_compile_options(formbench_warnings INTERFACE -Wall -Wextra -Wpedantic)
+if(FORMBENCH_EXPENSIVE_CHECKS)
+  target_compile_definitions(formbench_warnings INTERFACE FORMBENCH_EXPENSIVE_CHECKS=1)
+endif()
+
+# Module dependency graph (checked by the targets themselves):
+#   lib       <- geometry, mass and load model, instances, SVG, RNG
+#   milp      <- lib
+#   baselines <- lib
+#   policy    <- lib            (policy does not need milp)
+#   bench     <- lib, milp, baselines, policy; builds the `formbench` binary
+add_subdirectory(lib)
+add_subdirectory(milp)
+add_subdirectory(baselines)
+add_subdirectory(policy)
+add_subdirectory(bench)
+
+if(FORMBENCH_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

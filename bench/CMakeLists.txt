@@ -1,0 +1,15 @@
+# formbench::bench — the `formbench` command line and the benchmark harness.
+# Depends on: lib, milp, baselines, policy; CLI11 and fmt.
+add_executable(formbench
+  src/main.cc
+  src/cli_common.cc
+  src/cmd_scene.cc
+  src/cmd_optimal.cc
+  src/cmd_formation.cc
+  src/cmd_policy.cc
+  src/cmd_bench.cc
+)
+target_include_directories(formbench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(formbench PRIVATE formbench::lib formbench::milp formbench::baselines
+  formbench::policy CLI11::CLI11 fmt::fmt Threads::Threads formbench_warnings)
+target_compile_definitions(formbench PRIVATE FORMBENCH_VERSION="${PROJECT_VERSION}")

@@ -1,0 +1,31 @@
+// Shared pieces of the formbench command line: subcommand registration, output format, JSON
+// printing. Each cmd_*.cc file adds its subcommands through one add_*_commands function.
+#pragma once
+
+#include <functional>
+#include <string>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+namespace formbench::cli {
+
+// What a chosen subcommand does after parsing; returns the process exit code.
+using Action = std::function<int()>;
+
+enum class Format { kText, kJson };
+
+// Adds `--format text|json` to cmd.
+void add_format_option(CLI::App* cmd, Format* format);
+// Prints exactly one JSON object on stdout (pretty, newline-terminated).
+void print_json(const nlohmann::json& j);
+// Sets *action to run when cmd is the chosen subcommand.
+void on_run(CLI::App* cmd, Action* action, Action run);
+
+void add_scene_commands(CLI::App& app, Action* action);     // scene, load
+void add_milp_commands(CLI::App& app, Action* action);      // optimal
+void add_baseline_commands(CLI::App& app, Action* action);  // formation
+void add_policy_commands(CLI::App& app, Action* action);    // act, eval, tune
+void add_bench_commands(CLI::App& app, Action* action);     // table3, table4, render, compare, merge
+
+}  // namespace formbench::cli

@@ -1,0 +1,21 @@
+# formbench::lib — geometry, mass and load model, scenes, instance I/O, SVG.
+# Depends on: Eigen (load model's complete orthogonal decomposition), CGAL + GMP/MPFR (exact
+# validation, rectangle unions, convex decomposition; only in src/cgal_polygon.cc),
+# nlohmann-json (instance and scene files).
+add_library(formbench_lib
+  src/geometry.cc
+  src/cgal_polygon.cc
+  src/load_model.cc
+  src/mass_model.cc
+  src/generators.cc
+  src/scene.cc
+  src/instance.cc
+  src/svg.cc
+)
+add_library(formbench::lib ALIAS formbench_lib)
+target_include_directories(formbench_lib PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
+target_compile_features(formbench_lib PUBLIC cxx_std_17)
+target_link_libraries(formbench_lib
+  PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
+  PRIVATE CGAL::CGAL formbench_warnings)

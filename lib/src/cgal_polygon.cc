@@ -1,0 +1,253 @@
+// The CGAL translation unit of lib: footprint validation, rectangle-union conversion, convex
+// decomposition and exact moments, all on the exact kernel (GMP rationals underneath). Kept in
+// one file because CGAL headers dominate build time.
+#include <CGAL/Boolean_set_operations_2.h>
+#include <CGAL/Exact_predicates_exact_constructions_kernel.h>
+#include <CGAL/Polygon_2.h>
+#include <CGAL/Polygon_set_2.h>
+#include <CGAL/Polygon_triangulation_decomposition_2.h>
+#include <CGAL/Polygon_with_holes_2.h>
+
+#include <algorithm>
+#include <cmath>
+#include <list>
+#include <string>
+#include <vector>
+
+#include "formbench/lib/error.h"
+#include "formbench/lib/geometry.h"
+
+namespace formbench {
+namespace {
+
+using K = CGAL::Exact_predicates_exact_constructions_kernel;
+using Point = K::Point_2;
+using Segment = K::Segment_2;
+using Polygon = CGAL::Polygon_2<K>;
+using PolygonWithHoles = CGAL::Polygon_with_holes_2<K>;
+
+Polygon to_cgal(const Ring& r) {
+  Polygon p;
+  for (const Vec2& v : r) p.push_back(Point(v.x, v.y));
+  return p;
+}
+
+Ring to_ring(const Polygon& p) {
+  Ring r;
+  r.reserve(p.size());
+  for (auto it = p.vertices_begin(); it != p.vertices_end(); ++it)
+    r.push_back({CGAL::to_double(it->x()), CGAL::to_double(it->y())});
+  return r;
+}
+
+// Drops vertices where the boundary goes straight on (exact test).
+Polygon without_collinear(const Polygon& p) {
+  std::vector<Point> pts(p.vertices_begin(), p.vertices_end());
+  bool changed = true;
+  while (changed && pts.size() > 3) {
+    changed = false;
+    for (size_t i = 0; i < pts.size() && pts.size() > 3; ++i) {
+      const Point& a = pts[(i + pts.size() - 1) % pts.size()];
+      const Point& b = pts[(i + 1) % pts.size()];
+      if (CGAL::collinear(a, pts[i], b) || a == pts[i]) {
+        pts.erase(pts.begin() + static_cast<long>(i));
+        changed = true;
+        --i;
+      }
+    }
+  }
+  return Polygon(pts.begin(), pts.end());
+}
+
+bool rings_cross(const Polygon& a, const Polygon& b) {
+  for (auto ea = a.edges_begin(); ea != a.edges_end(); ++ea)
+    for (auto eb = b.edges_begin(); eb != b.edges_end(); ++eb)
+      if (CGAL::do_intersect(*ea, *eb)) return true;
+  return false;
+}
+
+void check_ring(const Ring& r, const std::string& what) {
+  require(r.size() >= 3, what + " has " + std::to_string(r.size()) + " vertices (needs at least 3)");
+  for (const Vec2& v : r) require(is_finite(v), what + " has a non-finite coordinate");
+  const Polygon p = to_cgal(r);
+  require(p.is_simple(), what + " is self-intersecting (not a simple polygon)");
+  require(p.area() != 0, what + " has zero area");
+}
+
+}  // namespace
+
+Footprint::Footprint(Ring outer, std::vector<Ring> holes) {
+  check_ring(outer, "outer ring");
+  if (signed_area(outer) < 0) std::reverse(outer.begin(), outer.end());
+  const Polygon outer_poly = to_cgal(outer);
+  std::vector<Polygon> hole_polys;
+  for (size_t k = 0; k < holes.size(); ++k) {
+    const std::string name = "hole " + std::to_string(k);
+    check_ring(holes[k], name);
+    if (signed_area(holes[k]) > 0) std::reverse(holes[k].begin(), holes[k].end());
+    Polygon h = to_cgal(holes[k]);
+    for (auto it = h.vertices_begin(); it != h.vertices_end(); ++it)
+      require(outer_poly.bounded_side(*it) == CGAL::ON_BOUNDED_SIDE,
+              name + " is not strictly inside the outer ring");
+    require(!rings_cross(outer_poly, h), name + " crosses the outer ring");
+    for (size_t j = 0; j < hole_polys.size(); ++j) {
+      const std::string pair = "holes " + std::to_string(j) + " and " + std::to_string(k);
+      require(!rings_cross(hole_polys[j], h), pair + " touch or overlap");
+      require(hole_polys[j].bounded_side(*h.vertices_begin()) == CGAL::ON_UNBOUNDED_SIDE &&
+                  h.bounded_side(*hole_polys[j].vertices_begin()) == CGAL::ON_UNBOUNDED_SIDE,
+              pair + " overlap (one inside the other)");
+    }
+    hole_polys.push_back(std::move(h));
+  }
+  outer_ = std::move(outer);
+  holes_ = std::move(holes);
+  bbox_ = {outer_[0], outer_[0]};
+  for (const Vec2& v : outer_) {
+    bbox_.min = {std::min(bbox_.min.x, v.x), std::min(bbox_.min.y, v.y)};
+    bbox_.max = {std::max(bbox_.max.x, v.x), std::max(bbox_.max.y, v.y)};
+  }
+}
+
+Footprint Footprint::from_rectangles(const std::vector<Rect>& rects) {
+  require(!rects.empty(), "rectangle union is empty");
+  CGAL::Polygon_set_2<K> set;
+  for (size_t i = 0; i < rects.size(); ++i) {
+    const Rect& r = rects[i];
+    const std::string name = "rectangle " + std::to_string(i);
+    require(std::isfinite(r.xmin) && std::isfinite(r.ymin) && std::isfinite(r.xmax) &&
+                std::isfinite(r.ymax),
+            name + " has a non-finite coordinate");
+    require(r.xmin < r.xmax && r.ymin < r.ymax,
+            name + " is empty or inverted (needs xmin < xmax and ymin < ymax)");
+    Polygon p;
+    p.push_back(Point(r.xmin, r.ymin));
+    p.push_back(Point(r.xmax, r.ymin));
+    p.push_back(Point(r.xmax, r.ymax));
+    p.push_back(Point(r.xmin, r.ymax));
+    set.join(p);
+  }
+  std::vector<PolygonWithHoles> parts;
+  set.polygons_with_holes(std::back_inserter(parts));
+  require(parts.size() == 1, "rectangle union is not connected (" + std::to_string(parts.size()) +
+                                 " separate parts)");
+  const PolygonWithHoles& pwh = parts.front();
+  // Union vertices lie on the input coordinates, so the conversion to double is exact.
+  Ring outer = to_ring(without_collinear(pwh.outer_boundary()));
+  std::vector<Ring> holes;
+  for (auto h = pwh.holes_begin(); h != pwh.holes_end(); ++h)
+    holes.push_back(to_ring(without_collinear(*h)));
+  Footprint f;
+  try {
+    f = Footprint(std::move(outer), std::move(holes));
+  } catch (const InputError&) {
+    // Holes of a rectangle union can touch the outer ring at a vertex (a pinched hole), which
+    // the strict polygon-with-holes model rejects.
+    throw InputError("rectangle union has a cavity that touches its outer boundary");
+  }
+  f.rects_ = rects;
+  return f;
+}
+
+std::vector<Ring> Footprint::convex_decomposition() const {
+  PolygonWithHoles pwh(to_cgal(outer_));
+  for (const Ring& h : holes_) pwh.add_hole(to_cgal(h));
+  std::vector<Polygon> tris;
+  CGAL::Polygon_triangulation_decomposition_2<K>()(pwh, std::back_inserter(tris));
+
+  // Hertel-Mehlhorn: remove a diagonal whenever the merged piece stays convex.
+  std::vector<std::vector<Point>> pieces;
+  for (const Polygon& t : tris) {
+    Polygon c = t;
+    if (c.orientation() == CGAL::CLOCKWISE) c.reverse_orientation();
+    pieces.emplace_back(c.vertices_begin(), c.vertices_end());
+  }
+  auto try_merge = [](const std::vector<Point>& a, const std::vector<Point>& b,
+                      std::vector<Point>* out) {
+    const size_t na = a.size(), nb = b.size();
+    for (size_t i = 0; i < na; ++i) {
+      const Point& u = a[i];
+      const Point& v = a[(i + 1) % na];
+      for (size_t j = 0; j < nb; ++j) {
+        if (!(b[j] == v && b[(j + 1) % nb] == u)) continue;
+        // a: ... u v ...; b: ... v u .... Merged: a from v round to u, then b from u to v.
+        std::vector<Point> m;
+        for (size_t k = 1; k <= na - 1; ++k) m.push_back(a[(i + k) % na]);  // v ... u
+        for (size_t k = 2; k <= nb - 1; ++k) m.push_back(b[(j + k) % nb]);  // after u ... before v
+        Polygon poly(m.begin(), m.end());
+        if (!poly.is_convex()) return false;
+        *out = std::vector<Point>(without_collinear(poly).vertices_begin(),
+                                  without_collinear(poly).vertices_end());
+        return true;
+      }
+    }
+    return false;
+  };
+  bool merged = true;
+  while (merged) {
+    merged = false;
+    for (size_t i = 0; i < pieces.size() && !merged; ++i)
+      for (size_t j = i + 1; j < pieces.size() && !merged; ++j) {
+        std::vector<Point> m;
+        if (try_merge(pieces[i], pieces[j], &m)) {
+          pieces[i] = std::move(m);
+          pieces.erase(pieces.begin() + static_cast<long>(j));
+          merged = true;
+        }
+      }
+  }
+  std::vector<Ring> out;
+  for (const auto& p : pieces) out.push_back(to_ring(Polygon(p.begin(), p.end())));
+  return out;
+}
+
+namespace {
+
+// Exact area and first moments of a polygon with holes.
+void exact_accumulate(const Polygon& p, K::FT* a, K::FT* mx, K::FT* my) {
+  const size_t n = p.size();
+  for (size_t i = 0; i < n; ++i) {
+    const Point& s = p.vertex(static_cast<int>(i));
+    const Point& t = p.vertex(static_cast<int>((i + 1) % n));
+    const K::FT c = s.x() * t.y() - t.x() * s.y();
+    *a += c;
+    *mx += (s.x() + t.x()) * c;
+    *my += (s.y() + t.y()) * c;
+  }
+}
+
+ExactMoments moments_of(const std::vector<PolygonWithHoles>& parts) {
+  K::FT a = 0, mx = 0, my = 0;
+  for (const PolygonWithHoles& pwh : parts) {
+    Polygon outer = pwh.outer_boundary();
+    if (outer.orientation() == CGAL::CLOCKWISE) outer.reverse_orientation();
+    exact_accumulate(outer, &a, &mx, &my);
+    for (auto h = pwh.holes_begin(); h != pwh.holes_end(); ++h) {
+      Polygon hole = *h;
+      if (hole.orientation() == CGAL::COUNTERCLOCKWISE) hole.reverse_orientation();
+      exact_accumulate(hole, &a, &mx, &my);
+    }
+  }
+  if (a == 0) return {0.0, {0.0, 0.0}};
+  return {CGAL::to_double(a / 2), {CGAL::to_double(mx / (3 * a)), CGAL::to_double(my / (3 * a))}};
+}
+
+PolygonWithHoles to_cgal(const Footprint& f) {
+  PolygonWithHoles pwh(to_cgal(f.outer()));
+  for (const Ring& h : f.holes()) pwh.add_hole(to_cgal(h));
+  return pwh;
+}
+
+}  // namespace
+
+ExactMoments exact_moments(const Footprint& footprint) { return moments_of({to_cgal(footprint)}); }
+
+ExactMoments intersection_moments(const Footprint& footprint, const Ring& region) {
+  check_ring(region, "density region");
+  Polygon r = to_cgal(region);
+  if (r.orientation() == CGAL::CLOCKWISE) r.reverse_orientation();
+  std::vector<PolygonWithHoles> parts;
+  CGAL::intersection(to_cgal(footprint), r, std::back_inserter(parts));
+  return moments_of(parts);
+}
+
+}  // namespace formbench

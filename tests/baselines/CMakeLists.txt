@@ -1,0 +1,1 @@
+# Tests of formbench::baselines are added here.

@@ -1,0 +1,1 @@
+# Tests of formbench::bench are added here.

@@ -1,0 +1,1 @@
+# Tests of formbench::lib are added here.

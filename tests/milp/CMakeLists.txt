@@ -1,0 +1,1 @@
+# Tests of formbench::milp are added here.

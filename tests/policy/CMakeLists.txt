@@ -1,0 +1,1 @@
+# Tests of formbench::policy are added here.
