@@ -8,6 +8,10 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+namespace formbench {
+struct LoadResult;
+}
+
 namespace formbench::cli {
 
 // What a chosen subcommand does after parsing; returns the process exit code.
@@ -21,6 +25,10 @@ void add_format_option(CLI::App* cmd, Format* format);
 void print_json(const nlohmann::json& j);
 // Sets *action to run when cmd is the chosen subcommand.
 void on_run(CLI::App* cmd, Action* action, Action run);
+
+// The load metrics of SPEC §7 (`loads`, `inside`, `s_load`, `tau_s`, `max_load_diff`, `success`,
+// plus `num_inside` and `strict_success`) as a JSON object.
+nlohmann::json load_metrics_json(const LoadResult& r);
 
 void add_scene_commands(CLI::App& app, Action* action);     // scene, load
 void add_milp_commands(CLI::App& app, Action* action);      // optimal
