@@ -1,2 +1,4 @@
 // Placeholder until the baselines module lands; keeps the target non-empty.
-namespace formbench { int baselines_module_placeholder = 0; }
+namespace formbench {
+int baselines_module_placeholder = 0;
+}

@@ -67,7 +67,8 @@ bool rings_cross(const Polygon& a, const Polygon& b) {
 }
 
 void check_ring(const Ring& r, const std::string& what) {
-  require(r.size() >= 3, what + " has " + std::to_string(r.size()) + " vertices (needs at least 3)");
+  require(r.size() >= 3,
+          what + " has " + std::to_string(r.size()) + " vertices (needs at least 3)");
   for (const Vec2& v : r) require(is_finite(v), what + " has a non-finite coordinate");
   const Polygon p = to_cgal(r);
   require(p.is_simple(), what + " is self-intersecting (not a simple polygon)");
@@ -128,8 +129,8 @@ Footprint Footprint::from_rectangles(const std::vector<Rect>& rects) {
   }
   std::vector<PolygonWithHoles> parts;
   set.polygons_with_holes(std::back_inserter(parts));
-  require(parts.size() == 1, "rectangle union is not connected (" + std::to_string(parts.size()) +
-                                 " separate parts)");
+  require(parts.size() == 1,
+          "rectangle union is not connected (" + std::to_string(parts.size()) + " separate parts)");
   const PolygonWithHoles& pwh = parts.front();
   // Union vertices lie on the input coordinates, so the conversion to double is exact.
   Ring outer = to_ring(without_collinear(pwh.outer_boundary()));
@@ -171,12 +172,12 @@ std::vector<Ring> Footprint::convex_decomposition() const {
         if (!(b[j] == v && b[(j + 1) % nb] == u)) continue;
         // a: ... u v ...; b: ... v u .... Merged: a from v round to u, then b from u to v.
         std::vector<Point> m;
-        for (size_t k = 1; k <= na - 1; ++k) m.push_back(a[(i + k) % na]);  // v ... u
+        for (size_t k = 1; k <= na; ++k) m.push_back(a[(i + k) % na]);      // v ... u
         for (size_t k = 2; k <= nb - 1; ++k) m.push_back(b[(j + k) % nb]);  // after u ... before v
         Polygon poly(m.begin(), m.end());
         if (!poly.is_convex()) return false;
-        *out = std::vector<Point>(without_collinear(poly).vertices_begin(),
-                                  without_collinear(poly).vertices_end());
+        const Polygon clean = without_collinear(poly);
+        *out = std::vector<Point>(clean.vertices_begin(), clean.vertices_end());
         return true;
       }
     }

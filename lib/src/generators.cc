@@ -7,8 +7,7 @@
 
 namespace formbench {
 
-Ring star_polygon(Rng& rng, Vec2 center, double size, int vertices, double concavity,
-                  double phi0) {
+Ring star_polygon(Rng& rng, Vec2 center, double size, int vertices, double concavity, double phi0) {
   require(vertices >= 3, "star polygon needs at least 3 vertices");
   require(size > 0 && std::isfinite(size), "star polygon needs a positive size");
   require(concavity >= 0 && concavity <= 1, "star polygon concavity must lie in [0, 1]");

@@ -17,7 +17,9 @@ double signed_area(const Ring& ring) {
   return 0.5 * a;
 }
 
-double segment_distance(Vec2 p, Vec2 a, Vec2 b) { return distance(p, segment_closest_point(p, a, b)); }
+double segment_distance(Vec2 p, Vec2 a, Vec2 b) {
+  return distance(p, segment_closest_point(p, a, b));
+}
 
 Vec2 segment_closest_point(Vec2 p, Vec2 a, Vec2 b) {
   const Vec2 ab = b - a;
@@ -84,7 +86,9 @@ bool on_ring(const Ring& ring, Vec2 p) {
 
 }  // namespace
 
-bool ring_contains(const Ring& ring, Vec2 p) { return on_ring(ring, p) || crossing_inside(ring, p); }
+bool ring_contains(const Ring& ring, Vec2 p) {
+  return on_ring(ring, p) || crossing_inside(ring, p);
+}
 
 double ring_boundary_distance(const Ring& ring, Vec2 p) {
   double d;
@@ -245,7 +249,8 @@ Ring OrientedBox::corners() const {
 }
 
 double Obstacle::distance(Vec2 p) const {
-  if (kind == Kind::kCircle) return std::max(0.0, formbench::distance(p, circle.center) - circle.radius);
+  if (kind == Kind::kCircle)
+    return std::max(0.0, formbench::distance(p, circle.center) - circle.radius);
   const Ring c = box.corners();
   if (ring_contains(c, p)) return 0.0;
   return ring_boundary_distance(c, p);

@@ -1,10 +1,10 @@
 #include "formbench/lib/instance.h"
 
+#include <unistd.h>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
-#include <unistd.h>
 
 #include "formbench/lib/error.h"
 
@@ -86,7 +86,8 @@ json ring_json(const Ring& r) {
 
 json obstacle_json(const Obstacle& o) {
   if (o.kind == Obstacle::Kind::kCircle)
-    return {{"circle", {{"center", {o.circle.center.x, o.circle.center.y}}, {"radius", o.circle.radius}}}};
+    return {{"circle",
+             {{"center", {o.circle.center.x, o.circle.center.y}}, {"radius", o.circle.radius}}}};
   return {{"box",
            {{"center", {o.box.center.x, o.box.center.y}},
             {"width", o.box.width},
@@ -153,6 +154,9 @@ json read_json_file(const std::string& path) {
   ss << in.rdbuf();
   try {
     return json::parse(ss.str());
+  } catch (const json::out_of_range&) {
+    // nlohmann rejects numbers beyond double range (e.g. 1e999): they would be infinite.
+    throw InputError(path + ": a number is not finite (out of double range)");
   } catch (const json::parse_error& e) {
     std::string what = e.what();
     // nlohmann's message: "[json.exception.parse_error.101] parse error at line 1, column 2: ..."
@@ -162,7 +166,9 @@ json read_json_file(const std::string& path) {
   }
 }
 
-Instance read_instance(const std::string& path) { return parse_instance(read_json_file(path), path); }
+Instance read_instance(const std::string& path) {
+  return parse_instance(read_json_file(path), path);
+}
 
 json footprint_to_json(const Footprint& f) {
   if (f.is_rectangle_union()) {

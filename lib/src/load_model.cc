@@ -51,8 +51,8 @@ double success_threshold(int n, double d, const LoadSettings& s) {
     max_norm = (n % 2 == 1) ? std::sqrt(nn) : std::sqrt(nn - 1);
   } else {
     // One robot carries a = (1 + d(N-1))/N, the others a - d (paper §III-F).
-    max_norm = std::sqrt((std::pow(1 + (nn - 1) * d, 2) + (nn - 1) * std::pow(1 - d, 2)) /
-                         (nn * nn));
+    max_norm =
+        std::sqrt((std::pow(1 + (nn - 1) * d, 2) + (nn - 1) * std::pow(1 - d, 2)) / (nn * nn));
   }
   // Simplified form of Eq. 19 at the worst-case vector: alpha * (1 / (sqrt(N) ||L||))^beta.
   return s.alpha * std::pow(1.0 / (std::sqrt(nn) * max_norm), s.beta);

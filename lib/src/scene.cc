@@ -22,12 +22,18 @@ Env parse_env(const std::string& name) {
 
 std::string env_name(Env env) {
   switch (env) {
-    case Env::kE1: return "E1";
-    case Env::kE2: return "E2";
-    case Env::kE3: return "E3";
-    case Env::kE4: return "E4";
-    case Env::kE5: return "E5";
-    case Env::kTable4: return "table4";
+    case Env::kE1:
+      return "E1";
+    case Env::kE2:
+      return "E2";
+    case Env::kE3:
+      return "E3";
+    case Env::kE4:
+      return "E4";
+    case Env::kE5:
+      return "E5";
+    case Env::kTable4:
+      return "table4";
   }
   return "?";
 }
@@ -41,7 +47,8 @@ double obstacle_point_distance(const Obstacle& o, Vec2 p) { return o.distance(p)
 // Clearance between two obstacles is not required by the paper; they may overlap.
 Obstacle draw_obstacle(Env env, Rng& rng, const SceneSettings& s, Vec2 c) {
   if (env == Env::kE2) return Obstacle::make_circle(c, s.e2_obstacle_radius);
-  if (rng.uniform() < 0.5) return Obstacle::make_circle(c, rng.uniform(s.e3_circle_min, s.e3_circle_max));
+  if (rng.uniform() < 0.5)
+    return Obstacle::make_circle(c, rng.uniform(s.e3_circle_min, s.e3_circle_max));
   const double w = rng.uniform(s.e3_box_w_min, s.e3_box_w_max);
   const double h = rng.uniform(s.e3_box_h_min, s.e3_box_h_max);
   const double angle = rng.uniform(0.0, M_PI);

@@ -15,11 +15,16 @@ std::string num(double v) {
 std::string escape(const std::string& s) {
   std::string out;
   for (char c : s) {
-    if (c == '<') out += "&lt;";
-    else if (c == '>') out += "&gt;";
-    else if (c == '&') out += "&amp;";
-    else if (c == '"') out += "&quot;";
-    else out += c;
+    if (c == '<')
+      out += "&lt;";
+    else if (c == '>')
+      out += "&gt;";
+    else if (c == '&')
+      out += "&amp;";
+    else if (c == '"')
+      out += "&quot;";
+    else
+      out += c;
   }
   return out;
 }
@@ -77,8 +82,8 @@ void SvgWriter::polyline(const std::vector<Vec2>& pts, const std::string& stroke
                          double stroke_width) {
   std::string s;
   for (const Vec2& v : pts) s += num(px(v.x)) + "," + num(py(v.y)) + " ";
-  body_ += "<polyline points=\"" + s + "\" stroke=\"" + stroke + "\" fill=\"none\" stroke-width=\"" +
-           num(stroke_width) + "\"/>\n";
+  body_ += "<polyline points=\"" + s + "\" stroke=\"" + stroke +
+           "\" fill=\"none\" stroke-width=\"" + num(stroke_width) + "\"/>\n";
 }
 
 void SvgWriter::cross(Vec2 c, double half, const std::string& stroke, double stroke_width) {
@@ -99,8 +104,9 @@ void SvgWriter::text(Vec2 at, const std::string& s, double size_px, const std::s
 
 void SvgWriter::text_px(double x, double y, const std::string& s, double size_px,
                         const std::string& fill) {
-  body_ += "<text x=\"" + num(x) + "\" y=\"" + num(y) + "\" font-family=\"sans-serif\" font-size=\"" +
-           num(size_px) + "\" fill=\"" + fill + "\">" + escape(s) + "</text>\n";
+  body_ += "<text x=\"" + num(x) + "\" y=\"" + num(y) +
+           "\" font-family=\"sans-serif\" font-size=\"" + num(size_px) + "\" fill=\"" + fill +
+           "\">" + escape(s) + "</text>\n";
 }
 
 std::string SvgWriter::str() const {
@@ -118,9 +124,10 @@ std::string render_scene_svg(const Scene& scene, const std::vector<Vec2>& positi
   const std::vector<Vec2>& robots = positions.empty() ? scene.starts : positions;
   for (const Vec2& p : robots) svg.circle(p, scene.agent_radius, "#5b2a86", "#9c6ade", 1.0);
   svg.cross(scene.com, 0.025, "#d62728", 2.5);
-  svg.text_px(8, 18, title.empty() ? env_name(scene.env) + "  N=" + std::to_string(scene.n) +
-                                         "  seed=" + std::to_string(scene.seed)
-                                   : title,
+  svg.text_px(8, 18,
+              title.empty() ? env_name(scene.env) + "  N=" + std::to_string(scene.n) +
+                                  "  seed=" + std::to_string(scene.seed)
+                            : title,
               14);
   return svg.str();
 }

@@ -17,8 +17,8 @@ Ring star_polygon(Rng& rng, Vec2 center, double size, int vertices, double conca
 Ring star_polygon(Rng& rng, Vec2 center, double size, int vertices, double concavity, double phi0);
 
 struct StarSettings {
-  double size = 0.4;      // P_s
-  int min_vertices = 5;   // P_v ~ U_int(5, 25)
+  double size = 0.4;     // P_s
+  int min_vertices = 5;  // P_v ~ U_int(5, 25)
   int max_vertices = 25;
   double concavity = 0.2;  // P_c
 };
@@ -41,12 +41,12 @@ std::vector<Ring> random_cavities(Rng& rng, const Ring& outer, double object_siz
                                   const StarSettings& star = {}, const CavitySettings& s = {});
 
 struct RectUnionSettings {
-  double size = 0.4;        // P_s (scaled by 2 for N in {15, 20} by the caller)
-  int min_count = 2;        // 2-5 rectangles
+  double size = 0.4;  // P_s (scaled by 2 for N in {15, 20} by the caller)
+  int min_count = 2;  // 2-5 rectangles
   int max_count = 5;
-  double first_min = 0.4;   // first rectangle: width and height U(0.4, 1.0) * P_s
+  double first_min = 0.4;  // first rectangle: width and height U(0.4, 1.0) * P_s
   double first_max = 1.0;
-  double other_min = 0.3;   // further ones: U(0.3, 0.8) * P_s, centred in the current union
+  double other_min = 0.3;  // further ones: U(0.3, 0.8) * P_s, centred in the current union
   double other_max = 0.8;
 };
 

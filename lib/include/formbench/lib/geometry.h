@@ -64,7 +64,7 @@ class Footprint {
   // the boundary reports 0.
   RayHit ray_cast(Vec2 origin, Vec2 dir, double max_range) const;
 
-  double area() const;  // outer area minus holes
+  double area() const;    // outer area minus holes
   Vec2 centroid() const;  // area centroid, holes excluded
   Box bounding_box() const;
   Ring convex_hull() const;  // counter-clockwise, no collinear vertices

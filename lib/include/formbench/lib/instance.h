@@ -14,10 +14,10 @@ namespace formbench {
 
 struct Instance {
   Footprint footprint;
-  Vec2 com;                        // given, or the area centroid
-  std::vector<Vec2> robots;        // current positions; N = robots.size() >= 1
-  double spacing = 0;              // given, or 2 * default_agent_radius(N)
-  std::vector<Obstacle> obstacles; // from scene files; empty otherwise
+  Vec2 com;                         // given, or the area centroid
+  std::vector<Vec2> robots;         // current positions; N = robots.size() >= 1
+  double spacing = 0;               // given, or 2 * default_agent_radius(N)
+  std::vector<Obstacle> obstacles;  // from scene files; empty otherwise
 };
 
 // Parses and validates an instance. source names the file in messages; every problem throws

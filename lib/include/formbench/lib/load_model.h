@@ -8,10 +8,10 @@
 namespace formbench {
 
 struct LoadSettings {
-  double weight = 1.0;    // object weight w (B = (w, 0, 0))
-  double epsilon = 1e-9;  // the paper's eps in the normalisation and in S_load
-  double alpha = 2.0;     // S_load scale
-  double beta = 10.0;     // S_load exponent
+  double weight = 1.0;                // object weight w (B = (w, 0, 0))
+  double epsilon = 1e-9;              // the paper's eps in the normalisation and in S_load
+  double alpha = 2.0;                 // S_load scale
+  double beta = 10.0;                 // S_load exponent
   double max_load_difference = 0.15;  // d in tau_s(N, d) and the strict criterion
 };
 
@@ -19,9 +19,9 @@ struct LoadResult {
   std::vector<double> loads;  // normalised loads, robot order; 0 for robots outside
   std::vector<bool> inside;   // robot i lies in the footprint
   int num_inside = 0;
-  double s_load = 0;          // load similarity score (paper Eq. 19, un-simplified form)
-  double tau_s = 0;           // success threshold for this N
-  double max_load_diff = 0;   // max L - min L over all N robots (zeros included)
+  double s_load = 0;         // load similarity score (paper Eq. 19, un-simplified form)
+  double tau_s = 0;          // success threshold for this N
+  double max_load_diff = 0;  // max L - min L over all N robots (zeros included)
   bool all_inside = false;
   bool success = false;         // paper's criterion: all inside and s_load >= tau_s
   bool strict_success = false;  // all inside and max_load_diff <= d

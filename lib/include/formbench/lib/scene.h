@@ -31,10 +31,10 @@ struct SceneSettings {
   double e3_circle_min = 0.06, e3_circle_max = 0.16;  // r_O^c
   double e3_box_w_min = 0.12, e3_box_w_max = 0.35;    // w_O^c
   double e3_box_h_min = 0.06, e3_box_h_max = 0.20;    // h_O^c
-  double obstacle_clearance = 0.0;    // extra gap between an obstacle and the footprint
-  double start_clearance = 0.01;      // extra gap between start positions and anything else
-  int max_tries = 100000;             // rejection-sampling budget per placed item
-  double agent_radius = 0;            // 0: default_agent_radius(N)
+  double obstacle_clearance = 0.0;  // extra gap between an obstacle and the footprint
+  double start_clearance = 0.01;    // extra gap between start positions and anything else
+  int max_tries = 100000;           // rejection-sampling budget per placed item
+  double agent_radius = 0;          // 0: default_agent_radius(N)
 };
 
 struct Scene {
@@ -46,8 +46,8 @@ struct Scene {
   Footprint footprint;
   Vec2 com;
   std::vector<Obstacle> obstacles;
-  std::vector<Vec2> starts;     // robot start positions, collision-free
-  std::vector<double> headings; // start headings (radians)
+  std::vector<Vec2> starts;      // robot start positions, collision-free
+  std::vector<double> headings;  // start headings (radians)
 };
 
 // Generates the scene of environment env for n robots from seed. Obstacles never intersect
