@@ -1,5 +1,36 @@
-# formbench::bench — the `formbench` command line and the benchmark harness.
-# Depends on: lib, milp, baselines, policy; CLI11 and fmt.
+# formbench::bench — the benchmark harness (study runner, reports, comparison, figures) and the
+# `formbench` command line.
+# Depends on: lib, milp, baselines, policy; nlohmann-json (records, summaries), fmt (shortest
+# round-trip number formatting in runs.csv), CLI11 (command line), Threads (--jobs).
+
+# The git revision is captured on every build (not only at configure time), so summary.json
+# names the commit that produced it.
+set(FORMBENCH_GIT_REVISION_CC ${CMAKE_CURRENT_BINARY_DIR}/git_revision.cc)
+add_custom_target(formbench_git_revision
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUTPUT=${FORMBENCH_GIT_REVISION_CC}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/git_revision.cmake
+  BYPRODUCTS ${FORMBENCH_GIT_REVISION_CC}
+  COMMENT "Recording the git revision")
+
+add_library(formbench_bench
+  src/study.cc
+  src/store.cc
+  src/report.cc
+  src/compare.cc
+  src/figures.cc
+  src/version.cc
+  ${FORMBENCH_GIT_REVISION_CC}
+)
+add_library(formbench::bench ALIAS formbench_bench)
+add_dependencies(formbench_bench formbench_git_revision)
+target_include_directories(formbench_bench PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
+target_compile_features(formbench_bench PUBLIC cxx_std_17)
+target_link_libraries(formbench_bench
+  PUBLIC formbench::lib nlohmann_json::nlohmann_json Threads::Threads
+  PRIVATE fmt::fmt formbench_warnings)
+target_compile_definitions(formbench_bench PRIVATE FORMBENCH_VERSION="${PROJECT_VERSION}")
+
 add_executable(formbench
   src/main.cc
   src/cli_common.cc
@@ -10,6 +41,6 @@ add_executable(formbench
   src/cmd_bench.cc
 )
 target_include_directories(formbench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(formbench PRIVATE formbench::lib formbench::milp formbench::baselines
-  formbench::policy CLI11::CLI11 fmt::fmt Threads::Threads formbench_warnings)
+target_link_libraries(formbench PRIVATE formbench::bench formbench::lib formbench::milp
+  formbench::baselines formbench::policy CLI11::CLI11 fmt::fmt Threads::Threads formbench_warnings)
 target_compile_definitions(formbench PRIVATE FORMBENCH_VERSION="${PROJECT_VERSION}")

@@ -1,8 +1,393 @@
-// Subcommands of this group arrive with their module; none is registered yet.
+// `formbench table3`, `table4`, `merge`, `compare` and `render` (SPEC §6, §7): the command
+// line of the benchmark harness (formbench::bench).
+#include <signal.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <csignal>
+#include <iostream>
+
+#include <fmt/format.h>
+
 #include "cli_common.h"
+#include "formbench/bench/compare.h"
+#include "formbench/bench/figures.h"
+#include "formbench/bench/report.h"
+#include "formbench/bench/study.h"
+#include "formbench/lib/error.h"
+#include "formbench/lib/instance.h"
+#include "formbench/lib/svg.h"
+#include "store.h"
 
 namespace formbench::cli {
 
-void add_bench_commands(CLI::App& /*app*/, Action* /*action*/) {}
+using bench::MethodRegistry;
+using bench::Scorer;
+using nlohmann::json;
+
+namespace {
+
+// ---------------------------------------------------------------------------------------------
+// Where the modules plug in. Each method is one call on the registry; the scorer is one
+// function. Until a module lands its names are registered as unavailable, so asking for them
+// fails with a plain exit-2 message instead of "unknown method".
+
+MethodRegistry cli_registry() {
+  MethodRegistry reg = bench::builtin_registry();
+  // baselines: reg.register_method("random", [](const bench::RunSpec& r, const Scene& s) {...});
+  reg.register_unavailable("random", "needs the baselines module (not available yet)");
+  reg.register_unavailable("dud_em", "needs the baselines module (not available yet)");
+  reg.register_unavailable("ccvt", "needs the baselines module (not available yet)");
+  // policy: reg.register_family("policy", [](const std::string& file) {...}); and "scripted".
+  reg.register_unavailable("policy:",
+                           "needs --policy rollouts from the policy module (not available yet)");
+  reg.register_unavailable("scripted:",
+                           "needs --policy rollouts from the policy module (not available yet)");
+  return reg;
+}
+
+// The L1 scorer: the MILP of SPEC §3 (closest balanced formation) once milp lands; until then
+// every run is "unscored" and the L1 rows of the tables read "–".
+Scorer cli_scorer() { return bench::unscored_scorer(); }
+
+// ---------------------------------------------------------------------------------------------
+// Interruption: the first SIGINT/SIGTERM asks the study to start no new run; runs in flight
+// finish and are saved. The handler resets itself, so a second signal ends the process at once
+// (finished runs are on disk either way).
+
+std::atomic<bool> g_stop{false};
+volatile std::sig_atomic_t g_signal = 0;
+
+extern "C" void on_stop_signal(int sig) {
+  g_signal = sig;
+  g_stop.store(true);
+}
+
+void install_stop_handlers() {
+  struct sigaction sa {};
+  sa.sa_handler = on_stop_signal;
+  sigemptyset(&sa.sa_mask);
+  sa.sa_flags = SA_RESETHAND;
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+}
+
+struct StudyOpts {
+  std::vector<std::string> methods;
+  std::vector<int> ns{3, 5, 10, 15, 20};
+  std::vector<std::string> envs;
+  int runs = 100;
+  std::uint64_t seed = 1;
+  int max_steps = 400;
+  int jobs = 1;
+  bool resume = false;
+  std::string shard = "0/1";
+  std::string out;
+  int run_delay_ms = 0;
+  Format format = Format::kText;
+};
+
+void add_study_options(CLI::App* cmd, StudyOpts* o) {
+  cmd->add_option("--n", o->ns, "Team sizes N, comma-separated")
+      ->delimiter(',')
+      ->capture_default_str();
+  cmd->add_option("--runs", o->runs, "Runs per (method, environment, N) cell")
+      ->capture_default_str();
+  cmd->add_option("--seed", o->seed, "Study seed (every run seed derives from it)")
+      ->capture_default_str();
+  cmd->add_option("--jobs", o->jobs, "Worker threads (results do not depend on it)")
+      ->capture_default_str();
+  cmd->add_flag("--resume", o->resume, "Continue the study in --out, skipping finished runs");
+  cmd->add_option("--shard", o->shard, "Run only slice i/n (0 <= i < n) of the study")
+      ->capture_default_str();
+  cmd->add_option("--out", o->out, "Output directory")->capture_default_str();
+  cmd->add_option("--run-delay-ms", o->run_delay_ms,
+                  "Testing aid: pause after each run (to interrupt a study midway)")
+      ->group("");  // hidden
+  add_format_option(cmd, &o->format);
+}
+
+int run_study_command(bench::StudySettings settings, const StudyOpts& o) {
+  settings.ns = o.ns;
+  settings.runs = o.runs;
+  settings.seed = o.seed;
+  settings.shard = bench::parse_shard(o.shard);
+  bench::validate(settings);
+  require(o.jobs >= 1, "--jobs must be at least 1");
+  require(o.run_delay_ms >= 0, "--run-delay-ms must be >= 0");
+
+  bench::ExecutionOptions ex;
+  ex.jobs = o.jobs;
+  ex.out_dir = o.out;
+  ex.resume = o.resume;
+  ex.progress = ::isatty(STDERR_FILENO) == 1;
+  ex.stop = &g_stop;
+  ex.run_delay_ms = o.run_delay_ms;
+  install_stop_handlers();
+
+  const MethodRegistry registry = cli_registry();
+  const bench::StudyResult r = bench::run_study(settings, registry, cli_scorer(), ex);
+  const std::string what = bench::study_kind_name(settings.kind);
+  if (!r.complete) {
+    const int sig = g_signal != 0 ? static_cast<int>(g_signal) : SIGINT;
+    std::cerr
+        << fmt::format(
+               "formbench {}: interrupted by {}: {} of {} runs finished and saved in {}/runs; "
+               "rerun the same command with --resume to finish",
+               what, sig == SIGTERM ? "SIGTERM" : "SIGINT", r.records.size(), r.planned, o.out)
+        << std::endl;
+    if (o.format == Format::kJson)
+      print_json({{"complete", false}, {"finished", r.records.size()}, {"planned", r.planned}});
+    return 128 + sig;
+  }
+  std::cerr << fmt::format("formbench {}: {} runs ({} resumed, {} computed) in {:.1f} s -> {}/",
+                           what, r.planned, r.resumed, r.executed, r.wall_seconds, o.out)
+            << std::endl;
+  if (o.format == Format::kJson) {
+    print_json(json::parse(bench::read_text_file(o.out + "/summary.json")));
+  } else {
+    std::cout << bench::read_text_file(o.out + "/table.md");
+  }
+  return 0;
+}
+
+std::vector<Vec2> points_from_json(const json& a, const std::string& where) {
+  require(a.is_array(), where + ": expected an array of [x, y] points");
+  std::vector<Vec2> out;
+  for (const json& p : a) {
+    require(p.is_array() && p.size() == 2 && p[0].is_number() && p[1].is_number(),
+            where + ": expected [x, y] points");
+    const Vec2 v{p[0].get<double>(), p[1].get<double>()};
+    require(is_finite(v), where + ": non-finite coordinate");
+    out.push_back(v);
+  }
+  return out;
+}
+
+void add_render_commands(CLI::App& app, Action* action) {
+  CLI::App* render =
+      app.add_subcommand("render", "Figures as SVG: scene, formation, trajectory, run");
+  render->require_subcommand(1);
+  {
+    struct Opts {
+      std::string env = "E1", out;
+      int n = 5;
+      std::uint64_t seed = 1;
+    };
+    auto o = std::make_shared<Opts>();
+    CLI::App* cmd =
+        render->add_subcommand("scene", "A scene E1..E5 or table4 (paper Fig. 4 style)");
+    cmd->add_option("--env", o->env, "E1..E5 or table4")->capture_default_str();
+    cmd->add_option("--n", o->n, "Number of robots")->capture_default_str();
+    cmd->add_option("--seed", o->seed, "Scene seed")->capture_default_str();
+    cmd->add_option("--out", o->out, "SVG file")->required();
+    on_run(cmd, action, [o]() {
+      require(o->n >= 1, "--n must be at least 1");
+      const Scene scene = generate_scene(parse_env(o->env), o->n, o->seed);
+      write_file_atomically(o->out, render_scene_svg(scene));
+      return 0;
+    });
+  }
+  {
+    struct Opts {
+      std::string instance, targets, out, title;
+    };
+    auto o = std::make_shared<Opts>();
+    CLI::App* cmd = render->add_subcommand(
+        "formation", "Fig. 5: an instance's robots against target positions with L1 paths");
+    cmd->add_option("--instance", o->instance, "Instance JSON (footprint, com, robots)")
+        ->required();
+    cmd->add_option("--targets", o->targets,
+                    "JSON with \"targets\": [[x,y],...] (e.g. `formbench optimal --format json`)");
+    cmd->add_option("--title", o->title, "Figure title");
+    cmd->add_option("--out", o->out, "SVG file")->required();
+    on_run(cmd, action, [o]() {
+      const Instance inst = read_instance(o->instance);
+      std::vector<Vec2> targets;
+      if (!o->targets.empty()) {
+        const json j = read_json_file(o->targets);
+        require(j.is_object() && j.contains("targets"), o->targets + ": no \"targets\" array");
+        targets = points_from_json(j["targets"], o->targets);
+        require(targets.size() == inst.robots.size(),
+                o->targets + ": " + std::to_string(targets.size()) + " targets for " +
+                    std::to_string(inst.robots.size()) + " robots");
+      }
+      write_file_atomically(
+          o->out, bench::render_formation_svg(inst.footprint, inst.com, inst.robots, targets,
+                                              inst.spacing / 2, o->title));
+      return 0;
+    });
+  }
+  {
+    struct Opts {
+      std::string instance, trajectory, out, title;
+    };
+    auto o = std::make_shared<Opts>();
+    CLI::App* cmd = render->add_subcommand("trajectory", "Robot trajectories over a scene");
+    cmd->add_option("--instance", o->instance, "Instance or scene JSON")->required();
+    cmd->add_option("--trajectory", o->trajectory,
+                    "JSON with \"trajectories\": one [[x,y],...] path per robot")
+        ->required();
+    cmd->add_option("--title", o->title, "Figure title");
+    cmd->add_option("--out", o->out, "SVG file")->required();
+    on_run(cmd, action, [o]() {
+      const Instance inst = read_instance(o->instance);
+      const json j = read_json_file(o->trajectory);
+      require(j.is_object() && j.contains("trajectories") && j["trajectories"].is_array(),
+              o->trajectory + ": no \"trajectories\" array");
+      std::vector<std::vector<Vec2>> paths;
+      for (const json& p : j["trajectories"]) paths.push_back(points_from_json(p, o->trajectory));
+      Scene scene;
+      scene.footprint = inst.footprint;
+      scene.com = inst.com;
+      scene.obstacles = inst.obstacles;
+      scene.agent_radius = inst.spacing / 2;
+      write_file_atomically(o->out, bench::render_trajectory_svg(scene, paths, o->title));
+      return 0;
+    });
+  }
+  {
+    struct Opts {
+      std::string study, out, kind = "formation";
+      std::size_t index = 0;
+    };
+    auto o = std::make_shared<Opts>();
+    CLI::App* cmd = render->add_subcommand("run", "A figure of one finished run of a study");
+    cmd->add_option("--study", o->study, "Study directory (--out of table3/table4)")->required();
+    cmd->add_option("--index", o->index, "Run index (runs.csv's index column)")->required();
+    cmd->add_option("--kind", o->kind, "formation (Fig. 5), trajectory or scene")
+        ->check(CLI::IsMember({"formation", "trajectory", "scene"}))
+        ->capture_default_str();
+    cmd->add_option("--out", o->out, "SVG file")->required();
+    on_run(cmd, action, [o]() {
+      const bench::StoredStudy s = bench::read_study_dir(o->study);
+      const bench::RunRecord* rec = nullptr;
+      for (const bench::RunRecord& r : s.records)
+        if (r.spec.index == o->index) rec = &r;
+      require(rec != nullptr, o->study + ": run " + std::to_string(o->index) +
+                                  " is not a finished run of this study");
+      const Scene scene = generate_scene(rec->spec.env, rec->spec.n, rec->spec.scene_seed);
+      const std::string title =
+          fmt::format("{}, {}, N={}, run {}", bench::method_display_name(rec->spec.method),
+                      env_name(rec->spec.env), rec->spec.n, rec->spec.run);
+      std::string svg;
+      if (o->kind == "scene") {
+        svg = render_scene_svg(scene, {}, title);
+      } else if (o->kind == "trajectory") {
+        require(!rec->trajectory.empty(),
+                o->study + ": run " + std::to_string(o->index) +
+                    " has no stored trajectory (kept for run 0 of each cell of rollouts)");
+        svg = bench::render_trajectory_svg(scene, rec->trajectory, title);
+      } else {
+        svg = bench::render_formation_svg(scene.footprint, scene.com, rec->formation,
+                                          rec->score.optimal, scene.agent_radius,
+                                          title + ": L1 " + rec->score.status);
+      }
+      write_file_atomically(o->out, svg);
+      return 0;
+    });
+  }
+}
+
+}  // namespace
+
+void add_bench_commands(CLI::App& app, Action* action) {
+  {
+    auto o = std::make_shared<StudyOpts>();
+    o->methods = {"random", "dud_em", "ccvt"};
+    o->out = "formbench-table4";
+    CLI::App* cmd = app.add_subcommand(
+        "table4", "Paper's Table IV: L1 cost, success and S_load per method and N");
+    cmd->add_option("--methods", o->methods,
+                    "Methods, comma-separated: random, dud_em, ccvt, policy:FILE, scripted:NAME, "
+                    "start (reference: the unchanged start positions)")
+        ->delimiter(',')
+        ->capture_default_str();
+    add_study_options(cmd, o.get());
+    on_run(cmd, action, [o]() {
+      bench::StudySettings s;
+      s.kind = bench::StudyKind::kTable4;
+      s.methods = o->methods;
+      s.envs = {Env::kTable4};
+      return run_study_command(s, *o);
+    });
+  }
+  {
+    auto o = std::make_shared<StudyOpts>();
+    o->runs = 150;
+    o->envs = {"E1", "E2", "E3", "E4", "E5"};
+    o->out = "formbench-table3";
+    auto policy = std::make_shared<std::string>();
+    CLI::App* cmd = app.add_subcommand(
+        "table3", "Paper's Table III: SR and MES of a controller per environment and N");
+    cmd->add_option("--policy", *policy,
+                    "Controller: a weights FILE, scripted:NAME, or start (reference: robots that "
+                    "never move)")
+        ->required();
+    cmd->add_option("--envs", o->envs, "Environments, comma-separated")
+        ->delimiter(',')
+        ->capture_default_str();
+    cmd->add_option("--max-steps", o->max_steps, "Steps per rollout")->capture_default_str();
+    add_study_options(cmd, o.get());
+    on_run(cmd, action, [o, policy]() {
+      bench::StudySettings s;
+      s.kind = bench::StudyKind::kTable3;
+      const std::string& p = *policy;
+      const bool named = p == "start" || p.rfind("scripted:", 0) == 0 || p.rfind("policy:", 0) == 0;
+      s.methods = {named ? p : "policy:" + p};
+      s.envs.clear();
+      for (const std::string& e : o->envs) s.envs.push_back(parse_env(e));
+      s.max_steps = o->max_steps;
+      return run_study_command(s, *o);
+    });
+  }
+  {
+    struct Opts {
+      std::string out;
+      std::vector<std::string> shards;
+    };
+    auto o = std::make_shared<Opts>();
+    CLI::App* cmd = app.add_subcommand(
+        "merge", "Combine the shard directories of one study into the files of a single run");
+    cmd->add_option("--out", o->out, "Output directory (new)")->required();
+    cmd->add_option("shards", o->shards, "Shard directories (--out of each --shard i/n run)")
+        ->required();
+    on_run(cmd, action, [o]() {
+      bench::merge_shards(o->out, o->shards);
+      std::cerr << "formbench merge: " << o->shards.size() << " shards -> " << o->out << "/"
+                << std::endl;
+      return 0;
+    });
+  }
+  {
+    struct Opts {
+      std::string baseline, current, tolerances;
+      bool verbose = false;
+      Format format = Format::kText;
+    };
+    auto o = std::make_shared<Opts>();
+    CLI::App* cmd = app.add_subcommand(
+        "compare", "Check a summary.json against a baseline (exit 0 ok, 1 regression, 2 bad file)");
+    cmd->add_option("--baseline", o->baseline, "Baseline summary.json")->required();
+    cmd->add_option("--current", o->current, "Current summary.json")->required();
+    cmd->add_option("--tolerances", o->tolerances, "Tolerance file (see bench/README.md)");
+    cmd->add_flag("--verbose", o->verbose, "List passing metrics too");
+    add_format_option(cmd, &o->format);
+    on_run(cmd, action, [o]() {
+      bench::Tolerances tol;
+      if (!o->tolerances.empty())
+        tol = bench::parse_tolerances(read_json_file(o->tolerances), o->tolerances);
+      const json base = read_json_file(o->baseline);
+      const json cur = read_json_file(o->current);
+      const bench::Comparison c = bench::compare_summaries(base, o->baseline, cur, o->current, tol);
+      if (o->format == Format::kJson)
+        print_json(bench::comparison_json(c));
+      else
+        std::cout << bench::format_comparison(c, o->verbose);
+      return c.regression() ? 1 : 0;
+    });
+  }
+  add_render_commands(app, action);
+}
 
 }  // namespace formbench::cli

@@ -13,10 +13,10 @@ namespace formbench::cli {
 nlohmann::json load_metrics_json(const LoadResult& r) {
   nlohmann::json inside = nlohmann::json::array();
   for (bool b : r.inside) inside.push_back(b);
-  return {{"loads", r.loads},         {"inside", inside},
+  return {{"loads", r.loads},           {"inside", inside},
           {"num_inside", r.num_inside}, {"s_load", r.s_load},
-          {"tau_s", r.tau_s},         {"max_load_diff", r.max_load_diff},
-          {"success", r.success},     {"strict_success", r.strict_success}};
+          {"tau_s", r.tau_s},           {"max_load_diff", r.max_load_diff},
+          {"success", r.success},       {"strict_success", r.strict_success}};
 }
 
 void add_scene_commands(CLI::App& app, Action* action) {
@@ -29,7 +29,8 @@ void add_scene_commands(CLI::App& app, Action* action) {
       Format format = Format::kText;
     };
     auto o = std::make_shared<Opts>();
-    CLI::App* cmd = app.add_subcommand("scene", "Generate a scene (E1..E5 or table4) as an instance");
+    CLI::App* cmd =
+        app.add_subcommand("scene", "Generate a scene (E1..E5 or table4) as an instance");
     cmd->add_option("--env", o->env, "Environment: E1..E5 or table4")->capture_default_str();
     cmd->add_option("--n", o->n, "Number of robots")->capture_default_str();
     cmd->add_option("--seed", o->seed, "Random seed")->capture_default_str();
@@ -45,8 +46,8 @@ void add_scene_commands(CLI::App& app, Action* action) {
       if (o->format == Format::kJson || o->out.empty()) {
         print_json(j);
       } else {
-        std::cout << env_name(scene.env) << " N=" << scene.n << " seed=" << scene.seed
-                  << ": area " << scene.footprint.area() << ", " << scene.footprint.holes().size()
+        std::cout << env_name(scene.env) << " N=" << scene.n << " seed=" << scene.seed << ": area "
+                  << scene.footprint.area() << ", " << scene.footprint.holes().size()
                   << " cavities, " << scene.obstacles.size() << " obstacles -> " << o->out << "\n";
       }
       return 0;
