@@ -1,0 +1,115 @@
+// compare: the isclose rule, tolerance precedence, NaN handling, missing cells, settings.
+#include "formbench/bench/compare.h"
+
+#include <gtest/gtest.h>
+
+#include "formbench/lib/error.h"
+
+namespace formbench::bench {
+namespace {
+
+using nlohmann::json;
+
+json summary(double l1, double sr) {
+  return {{"kind", "table4"},
+          {"settings", {{"runs", 10}, {"seed", 1}}},
+          {"metrics",
+           {{{"method", "ccvt"},
+             {"env", "table4"},
+             {"n", 3},
+             {"l1_mean", l1},
+             {"success_rate", sr},
+             {"mes", nullptr}},
+            {{"method", "random"},
+             {"env", "table4"},
+             {"n", 3},
+             {"l1_mean", 0.5},
+             {"success_rate", 0.1},
+             {"mes", nullptr}}}}};
+}
+
+TEST(Compare, IdenticalSummariesPass) {
+  const Comparison c = compare_summaries(summary(0.2, 0.9), "a", summary(0.2, 0.9), "b", {});
+  EXPECT_FALSE(c.regression());
+  EXPECT_EQ(c.diffs.size(), 6u);  // both NaN "mes" compare equal
+}
+
+TEST(Compare, AbsoluteAndRelativeToleranceFollowIsclose) {
+  Tolerances t;
+  t.by_key["l1_mean"] = {0.01, 0.1};  // allowed: 0.01 + 0.1 * 0.2 = 0.03
+  EXPECT_FALSE(compare_summaries(summary(0.2, 0.9), "a", summary(0.229, 0.9), "b", t).regression());
+  EXPECT_TRUE(compare_summaries(summary(0.2, 0.9), "a", summary(0.231, 0.9), "b", t).regression());
+  EXPECT_TRUE(compare_summaries(summary(0.2, 0.9), "a", summary(0.169, 0.9), "b", t)
+                  .regression());  // either direction
+  // A cell-qualified entry wins over the metric entry.
+  t.by_key["ccvt/table4/N=3/l1_mean"] = {0.5, 0};
+  EXPECT_FALSE(compare_summaries(summary(0.2, 0.9), "a", summary(0.6, 0.9), "b", t).regression());
+  // Untouched metrics keep the tight default.
+  EXPECT_TRUE(
+      compare_summaries(summary(0.2, 0.9), "a", summary(0.2, 0.9 + 1e-6), "b", t).regression());
+}
+
+TEST(Compare, NaNOnOneSideMissingCellsAndSettingChangesAreRegressions) {
+  json cur = summary(0.2, 0.9);
+  cur["metrics"][0]["l1_mean"] = nullptr;
+  EXPECT_TRUE(compare_summaries(summary(0.2, 0.9), "a", cur, "b", {}).regression());
+  cur = summary(0.2, 0.9);
+  cur["metrics"].erase(1);
+  const Comparison c = compare_summaries(summary(0.2, 0.9), "a", cur, "b", {});
+  EXPECT_TRUE(c.regression());
+  ASSERT_EQ(c.missing.size(), 1u);
+  EXPECT_EQ(c.missing[0], "random/table4/N=3");
+  cur = summary(0.2, 0.9);
+  cur["settings"]["runs"] = 20;
+  const Comparison s = compare_summaries(summary(0.2, 0.9), "a", cur, "b", {});
+  EXPECT_TRUE(s.regression());
+  EXPECT_NE(format_comparison(s, false).find("settings.runs"), std::string::npos);
+  // A cell only in current is reported but is not a regression.
+  cur = summary(0.2, 0.9);
+  cur["metrics"].push_back({{"method", "start"}, {"env", "table4"}, {"n", 3}});
+  const Comparison a = compare_summaries(summary(0.2, 0.9), "a", cur, "b", {});
+  EXPECT_FALSE(a.regression());
+  EXPECT_EQ(a.added.size(), 1u);
+}
+
+TEST(Compare, ReadableDiffNamesTheMetricAndBothValues) {
+  const std::string text = format_comparison(
+      compare_summaries(summary(0.2, 0.9), "a", summary(0.25, 0.9), "b", {}), false);
+  EXPECT_NE(text.find("FAIL"), std::string::npos);
+  EXPECT_NE(text.find("ccvt/table4/N=3/l1_mean"), std::string::npos);
+  EXPECT_NE(text.find("baseline 0.2"), std::string::npos);
+  EXPECT_NE(text.find("current 0.25"), std::string::npos);
+  EXPECT_NE(text.find("REGRESSION"), std::string::npos);
+}
+
+TEST(Compare, MalformedInputsThrowInputErrorNamingTheSource) {
+  for (const char* text :
+       {R"([])", R"({"metrics": 3})", R"({"kind": "x"})",
+        R"({"metrics": [{"env": "table4", "n": 3}]})",
+        R"({"metrics": [{"method": "m", "env": "e", "n": 3, "l1_mean": "high"}]})"}) {
+    const json bad = json::parse(text);
+    try {
+      compare_summaries(bad, "base.json", bad, "base.json", {});
+      ADD_FAILURE() << bad.dump();
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("base.json"), std::string::npos) << e.what();
+    }
+  }
+}
+
+TEST(Compare, ToleranceFileParsing) {
+  const Tolerances t = parse_tolerances(
+      json::parse(R"({"default": {"rel": 0.01}, "metrics": {"l1_mean": {"abs": 0.1}}})"), "t");
+  EXPECT_EQ(t.fallback.abs, kDefaultTolerance.abs);
+  EXPECT_EQ(t.fallback.rel, 0.01);
+  EXPECT_EQ(t.lookup("x/table4/N=3", "l1_mean").abs, 0.1);
+  EXPECT_EQ(t.lookup("x/table4/N=3", "l1_mean").rel, 0.01);  // inherited from the file default
+  EXPECT_EQ(t.lookup("x/table4/N=3", "s_load_mean").rel, 0.01);
+  for (const char* bad : {R"([])", R"({"defaults": {}})", R"({"default": {"abs": -1}})",
+                          R"({"metrics": {"l1_mean": {"abs": "x"}}})",
+                          R"({"metrics": {"l1_mean": {"absolute": 1}}})"})
+    EXPECT_THROW(parse_tolerances(json::parse(bad), "t"), InputError) << bad;
+}
+
+}  // namespace
+}  // namespace formbench::bench
