@@ -189,8 +189,9 @@ TEST(ReportCsv, EveryRowHasTheHeaderColumnsAndNoTimes) {
   ASSERT_EQ(lines.size(), f.records.size() + 1);
   const std::size_t cols = count_of(lines[0], ",");
   for (const std::string& l : lines) EXPECT_EQ(count_of(l, ","), cols) << l;
-  EXPECT_EQ(lines[0].find("method_s"), std::string::npos);  // no wall-clock columns
-  EXPECT_EQ(lines[0].find("score_s"), std::string::npos);
+  // No wall-clock columns (they live in timings.csv).
+  EXPECT_EQ((lines[0] + ",").find("method_s,"), std::string::npos);
+  EXPECT_EQ((lines[0] + ",").find("score_s,"), std::string::npos);
   EXPECT_NE(timings_csv(f.records).find("method_s"), std::string::npos);
 }
 
