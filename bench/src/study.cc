@@ -508,6 +508,13 @@ StudyResult run_study(const StudySettings& settings, const MethodRegistry& regis
     write_file_durably(study_path, study.dump(2) + "\n");
   }
 
+  if (options.resume) {
+    // Leftovers of a write cut short by SIGKILL or a crash; the finished files are intact.
+    std::error_code ec;
+    for (const auto& e : std::filesystem::directory_iterator(join_path(dir, "runs"), ec))
+      if (e.path().filename().string().find(".tmp.") != std::string::npos)
+        std::filesystem::remove(e.path(), ec);
+  }
   const std::vector<RunSpec> runs = shard_runs(plan_study(settings), settings.shard);
   std::vector<std::optional<RunRecord>> slots = load_finished(dir, runs);
   std::vector<std::size_t> todo;
