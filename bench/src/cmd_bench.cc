@@ -84,6 +84,7 @@ struct StudyOpts {
   std::string shard = "0/1";
   std::string out;
   int run_delay_ms = 0;
+  bool score = true;  // table3 scores only with --score (the MILP on star polygons is costly)
   Format format = Format::kText;
 };
 
@@ -126,7 +127,8 @@ int run_study_command(bench::StudySettings settings, const StudyOpts& o) {
   install_stop_handlers();
 
   const MethodRegistry registry = cli_registry();
-  const bench::StudyResult r = bench::run_study(settings, registry, cli_scorer(), ex);
+  const Scorer scorer = o.score ? cli_scorer() : bench::unscored_scorer();
+  const bench::StudyResult r = bench::run_study(settings, registry, scorer, ex);
   const std::string what = bench::study_kind_name(settings.kind);
   if (!r.complete) {
     const int sig = g_signal != 0 ? static_cast<int>(g_signal) : SIGINT;
@@ -328,6 +330,9 @@ void add_bench_commands(CLI::App& app, Action* action) {
         ->delimiter(',')
         ->capture_default_str();
     cmd->add_option("--max-steps", o->max_steps, "Steps per rollout")->capture_default_str();
+    o->score = false;
+    cmd->add_flag("--score", o->score,
+                  "Also score the final formations by their L1 cost to the closest optimal one");
     add_study_options(cmd, o.get());
     on_run(cmd, action, [o, policy]() {
       bench::StudySettings s;

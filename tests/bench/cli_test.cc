@@ -69,8 +69,11 @@ const std::string kSmall = "table4 --methods start --n 3,5 --runs 6 --seed 11";
 
 TEST(BenchCli, SmallTable4WritesEveryFile) {
   const std::string d = fresh_test_dir();
-  std::string out;
-  ASSERT_EQ(formbench(kSmall + " --out " + d + "/t", d, &out), 0);
+  std::string out, err;
+  ASSERT_EQ(formbench(kSmall + " --out " + d + "/t", d, &out, &err), 0);
+  // stderr is not a terminal here: no progress lines, just the one-line report.
+  EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
+  EXPECT_EQ(err.find('\r'), std::string::npos) << err;
   for (const char* f :
        {"runs.csv", "timings.csv", "table.md", "table.tex", "summary.json", "study.json",
         "figures/formation_start_table4_N3.svg", "figures/formation_start_table4_N5.svg"})

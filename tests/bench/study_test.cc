@@ -294,3 +294,85 @@ TEST(StudyRun, Table3RequiresRollouts) {
 
 }  // namespace
 }  // namespace formbench::bench
+
+namespace formbench::bench {
+namespace {
+
+// A real (simple) rollout built on lib: every robot walks in a straight line to the CoM plus
+// its own offset from the team centroid, in max_steps/2 equal steps, and the load model is
+// evaluated after every step; success_step is the first step where success holds.
+MethodOutcome walk_to_balance(const RunSpec& spec, const Scene& scene) {
+  Vec2 mean{0, 0};
+  for (const Vec2& p : scene.starts) mean += p;
+  mean = mean / static_cast<double>(scene.starts.size());
+  std::vector<Vec2> goal;
+  for (const Vec2& p : scene.starts) goal.push_back(scene.com + (p - mean) * 0.05);
+  MethodOutcome out;
+  out.rollout = true;
+  out.trajectory.assign(scene.starts.size(), {});
+  std::vector<Vec2> pos = scene.starts;
+  const int k = spec.max_steps / 2;
+  for (int step = 0; step <= spec.max_steps; ++step) {
+    for (std::size_t i = 0; i < pos.size(); ++i) out.trajectory[i].push_back(pos[i]);
+    if (evaluate_loads(scene.footprint, scene.com, pos).success) {
+      out.success_step = step;
+      break;
+    }
+    if (step == spec.max_steps) break;
+    const double t = std::min(1.0, (step + 1.0) / k);
+    for (std::size_t i = 0; i < pos.size(); ++i)
+      pos[i] = scene.starts[i] + (goal[i] - scene.starts[i]) * t;
+    out.steps = step + 1;
+  }
+  out.formation = pos;
+  return out;
+}
+
+TEST(StudyRun, Table3AggregatesRolloutsAndKeepsRunZeroTrajectories) {
+  StudySettings s;
+  s.kind = StudyKind::kTable3;
+  s.methods = {"scripted:walk"};
+  s.ns = {3, 5};
+  s.envs = {Env::kE1, Env::kE4};
+  s.runs = 5;
+  s.max_steps = 20;
+  MethodRegistry reg = builtin_registry();
+  reg.register_rollout("scripted:walk", walk_to_balance);
+  ExecutionOptions ex;
+  ex.jobs = 2;
+  ex.out_dir = fresh_test_dir();
+  const StudyResult r = run_study(s, reg, unscored_scorer(), ex);
+  ASSERT_TRUE(r.complete);
+  int reached_total = 0;
+  for (const CellSummary& c : summarize(s, r.records)) {
+    std::vector<double> steps;
+    int reached = 0;
+    for (const RunRecord& x : r.records) {
+      if (x.spec.env != c.env || x.spec.n != c.n) continue;
+      EXPECT_EQ(x.trajectory.empty(), x.spec.run != 0);  // kept for run 0 only
+      if (x.success_step) {
+        ++reached;
+        steps.push_back(*x.success_step);
+        EXPECT_TRUE(x.success);  // the final formation is the succeeding one
+      }
+    }
+    reached_total += reached;
+    EXPECT_DOUBLE_EQ(c.sr, reached / 5.0);
+    if (reached > 0) {
+      double sum = 0;
+      for (double v : steps) sum += v;
+      EXPECT_NEAR(c.mes.mean, sum / reached, 1e-12);
+    }
+    EXPECT_TRUE(std::filesystem::exists(ex.out_dir + "/figures/trajectory_scripted_walk_" +
+                                        env_name(c.env) + "_N" + std::to_string(c.n) + ".svg"));
+    EXPECT_TRUE(std::filesystem::exists(ex.out_dir + "/figures/scene_" + env_name(c.env) + "_N" +
+                                        std::to_string(c.n) + ".svg"));
+  }
+  EXPECT_GT(reached_total, 0);  // walking to the CoM does balance some teams
+  const nlohmann::json sum = nlohmann::json::parse(read_file(ex.out_dir + "/summary.json"));
+  EXPECT_TRUE(sum["metrics"][0].contains("sr"));
+  EXPECT_TRUE(sum["metrics"][0].contains("mes"));
+}
+
+}  // namespace
+}  // namespace formbench::bench
