@@ -111,7 +111,7 @@ void validate(const StudySettings& s) {
   require(!s.envs.empty(), "a study needs at least one environment");
   for (int n : s.ns)
     require(n >= 1 && n <= 200, "team size N must be in 1..200, got " + std::to_string(n));
-  require(s.runs >= 1, "--runs must be at least 1");
+  require(s.runs >= 1 && s.runs <= 1000000, "--runs must be in 1..1000000");
   require(s.max_steps >= 1, "--max-steps must be at least 1");
   require(s.shard.count >= 1 && s.shard.index >= 0 && s.shard.index < s.shard.count,
           "invalid shard");
