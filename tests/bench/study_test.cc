@@ -376,3 +376,30 @@ TEST(StudyRun, Table3AggregatesRolloutsAndKeepsRunZeroTrajectories) {
 
 }  // namespace
 }  // namespace formbench::bench
+
+namespace formbench::bench {
+namespace {
+
+TEST(StudyRun, ResumeRefusesACorruptOrForeignRunFile) {
+  const StudySettings s = small_table4({"start"});
+  ExecutionOptions ex;
+  ex.out_dir = fresh_test_dir();
+  ASSERT_TRUE(run_study(s, builtin_registry(), unscored_scorer(), ex).complete);
+  ex.resume = true;
+  const std::string f = ex.out_dir + "/runs/00000003.json";
+  const std::string good = read_file(f);
+  std::ofstream(f, std::ios::binary | std::ios::trunc) << good.substr(0, good.size() / 2);
+  try {
+    run_study(s, builtin_registry(), unscored_scorer(), ex);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("00000003.json"), std::string::npos) << e.what();
+  }
+  // Another run's record under this name does not belong to the plan.
+  std::ofstream(f, std::ios::binary | std::ios::trunc)
+      << read_file(ex.out_dir + "/runs/00000004.json");
+  EXPECT_THROW(run_study(s, builtin_registry(), unscored_scorer(), ex), InputError);
+}
+
+}  // namespace
+}  // namespace formbench::bench
