@@ -7,6 +7,9 @@
 #include "formbench/lib/error.h"
 
 namespace formbench {
+namespace {
+constexpr double kThresholdSlack = 1e-6;
+}  // namespace
 
 std::vector<double> equilibrium_loads(const std::vector<Vec2>& rel, double weight) {
   const Eigen::Index k = static_cast<Eigen::Index>(rel.size());
@@ -85,7 +88,10 @@ LoadResult evaluate_loads(const Footprint& footprint, Vec2 com, const std::vecto
     r.max_load_diff = *mx - *mn;
   }
   r.all_inside = n > 0 && r.num_inside == static_cast<int>(n);
-  r.success = r.all_inside && r.s_load >= r.tau_s;
+  // The eps terms of Eq. 17 and 19 pull S_load slightly below its exact value (for N = 1 the
+  // perfect formation scores 2 - 2e-8 against tau_s = 2); a slack far below any real load
+  // difference keeps the paper's criterion reachable.
+  r.success = r.all_inside && r.s_load >= r.tau_s - kThresholdSlack;
   r.strict_success = r.all_inside && r.max_load_diff <= s.max_load_difference;
   return r;
 }

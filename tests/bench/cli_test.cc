@@ -14,7 +14,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "bench/test_helpers.h"
+#include "tests/bench/test_helpers.h"
 
 namespace {
 

@@ -6,7 +6,7 @@
 
 #include <gtest/gtest.h>
 
-#include "bench/test_helpers.h"
+#include "tests/bench/test_helpers.h"
 #include "formbench/bench/figures.h"
 
 namespace formbench::bench {

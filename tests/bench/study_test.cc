@@ -7,7 +7,7 @@
 
 #include <gtest/gtest.h>
 
-#include "bench/test_helpers.h"
+#include "tests/bench/test_helpers.h"
 #include "formbench/bench/report.h"
 #include "formbench/lib/error.h"
 #include "formbench/lib/load_model.h"

@@ -61,6 +61,15 @@ TEST(Loads, CentroidAtComGivesEqualLoads) {
   }
 }
 
+TEST(Loads, OneRobotAtTheComSucceeds) {
+  const LoadResult r = evaluate_loads(square(1.0), {0.1, 0.1}, {{0.1, 0.1}});
+  EXPECT_NEAR(r.s_load, 2.0, 1e-6);
+  EXPECT_DOUBLE_EQ(r.tau_s, 2.0);
+  EXPECT_TRUE(r.success);
+  // The normalisation (Eq. 17) hides a single robot's imbalance: off the CoM it still reads 1.
+  EXPECT_NEAR(evaluate_loads(square(1.0), {0.1, 0.1}, {{0.5, 0.1}}).loads[0], 1.0, 1e-6);
+}
+
 TEST(Loads, NoRobotInsideGivesZero) {
   const LoadResult r = evaluate_loads(square(0.1), {0, 0}, {{0.5, 0.5}, {-0.6, 0.2}, {0.9, -0.9}});
   EXPECT_EQ(r.num_inside, 0);
