@@ -1,5 +1,12 @@
 # formbench::baselines — Random, DUD+EM, equal-mass CVT. Depends on: formbench::lib.
-add_library(formbench_baselines src/baselines_placeholder.cc)
+add_library(formbench_baselines
+  src/formation.cc
+  src/random_formation.cc
+  src/raster.cc
+  src/dud_em.cc
+  src/ccvt.cc
+  src/figure.cc
+)
 add_library(formbench::baselines ALIAS formbench_baselines)
 target_include_directories(formbench_baselines PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)

@@ -13,3 +13,8 @@ target_include_directories(formbench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(formbench PRIVATE formbench::lib formbench::milp formbench::baselines
   formbench::policy CLI11::CLI11 fmt::fmt Threads::Threads formbench_warnings)
 target_compile_definitions(formbench PRIVATE FORMBENCH_VERSION="${PROJECT_VERSION}")
+
+# bench_baselines: timing and Table IV load metrics of the geometric baselines.
+add_executable(bench_baselines src/bench_baselines.cc)
+target_link_libraries(bench_baselines PRIVATE formbench::lib formbench::baselines CLI11::CLI11
+  formbench_warnings)
