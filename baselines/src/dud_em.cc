@@ -45,7 +45,7 @@ Vec2 descent_direction(const Raster& r, const std::vector<double>& dist, Vec2 p)
   return unit(Vec2{-gx, -gy});
 }
 
-// Index of the inside pixel centre nearest to p (brute force; called a handful of times).
+// The inside pixel centre nearest to p (brute force; called a handful of times).
 Vec2 nearest_inside_center(const std::vector<Vec2>& centers, Vec2 p) {
   double best = std::numeric_limits<double>::infinity();
   Vec2 q = centers.front();
@@ -241,6 +241,7 @@ DudEmResult dud_em(const Footprint& footprint, const std::vector<Vec2>& starts,
   res.em_energy.push_back(assign(centers, p, pixel_area, &owner, &sum, &count));
   if (s.record_em_history) res.em_history.push_back(p);
   res.positions = p;
+  if (s.record_em_history) res.em_density_points = centers;
   return res;
 }
 

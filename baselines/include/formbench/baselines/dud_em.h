@@ -66,7 +66,8 @@ struct DudEmSettings {
   double em_tolerance = 0.01;
 
   // --- Diagnostics ---
-  // Keep the robots' positions before every EM iteration (for tests and figures).
+  // Keep the robots' positions before every EM iteration and the EM's pixel centres (for
+  // tests and figures).
   bool record_em_history = false;
 };
 
@@ -86,6 +87,7 @@ struct DudEmResult {
   // iteration and for the final positions (em_iterations + 1 entries).
   std::vector<double> em_energy;
   std::vector<std::vector<Vec2>> em_history;  // matching positions, when recorded
+  std::vector<Vec2> em_density_points;        // the inside pixel centres, when recorded
   double pixel = 0;                           // pixel side used
   double repulsion_range = 0;                 // r_rep used
   int footprint_pixels = 0;                   // inside pixels (the EM density's support)
