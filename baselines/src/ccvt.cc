@@ -15,6 +15,7 @@ namespace {
 
 void validate(const CcvtSettings& s) {
   require(s.samples_per_robot >= 1, "CCVT: samples_per_robot must be at least 1");
+  require(s.min_total_samples >= 0, "CCVT: min_total_samples must be non-negative");
   require(s.candidate_factor >= 1, "CCVT: candidate_factor must be at least 1");
   require(s.max_sweeps >= 1 && s.max_newton_iterations >= 1, "CCVT: iteration limits must be >= 1");
   require(s.tilt_tolerance > 0, "CCVT: tilt_tolerance must be positive");
@@ -124,10 +125,11 @@ CcvtResult equal_mass_cvt(const Footprint& footprint, Vec2 com,
     require(std::isfinite(r.density) && r.density >= 0,
             "CCVT: a density region has an invalid density");
 
-  const int m = s.samples_per_robot;
+  const int m = std::max(s.samples_per_robot, (s.min_total_samples + n - 1) / n);
   const int total = m * n;
   const double ell = std::sqrt(footprint.area());
   CcvtResult res;
+  res.capacity = m;
 
   // 1. The density: stratified candidates, base density, exponential tilt to the CoM.
   const std::vector<Vec2> cand = stratified_candidates(footprint, s.candidate_factor * total, rng);

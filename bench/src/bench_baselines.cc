@@ -64,6 +64,15 @@ const std::map<std::string, std::map<int, PaperRow>> kPaper = {
       {20, {96, 1.30, 0.46, 3.23, 1.66}}}},
 };
 
+// True when every pair of robots is at least s apart in x or in y (the MILP's L-infinity
+// spacing, SPEC §3): such a formation needs no move for spacing.
+bool spacing_feasible(const std::vector<Vec2>& p, double s) {
+  for (size_t i = 0; i < p.size(); ++i)
+    for (size_t j = i + 1; j < p.size(); ++j)
+      if (std::abs(p[i].x - p[j].x) < s && std::abs(p[i].y - p[j].y) < s) return false;
+  return true;
+}
+
 std::vector<int> parse_list(const std::string& s) {
   std::vector<int> out;
   std::stringstream ss(s);
@@ -117,22 +126,23 @@ int main(int argc, char** argv) {
     }
 
     // ---- Table IV load metrics ----
-    std::string csv = "method,n,seed,s_load,success,strict_success,all_inside,max_load_diff\n";
+    std::string csv =
+        "method,n,seed,s_load,success,strict_success,all_inside,max_load_diff,spacing_ok\n";
     std::printf(
         "Table IV load metrics, %d seeded objects per N (seeds 0..%d); the L1 cost needs "
         "the MILP scorer and is not computed here\n",
         runs, runs - 1);
     std::printf(
         "| N | method | S_load (ours) | S_load (paper) | SR (ours) | SR (paper) | strict SR "
-        "| time ms |\n");
-    std::printf("|---|---|---|---|---|---|---|---|\n");
+        "| spacing ok | time ms |\n");
+    std::printf("|---|---|---|---|---|---|---|---|---|\n");
     for (int n : parse_list(n_list)) {
       std::vector<FormationProblem> problems;
       for (int seed = 0; seed < runs; ++seed)
         problems.push_back(problem_from_scene(generate_scene(Env::kTable4, n, seed)));
       for (Method m : methods) {
         std::vector<double> s_load;
-        int succ = 0, strict = 0;
+        int succ = 0, strict = 0, spaced = 0;
         double total_ms = 0;
         for (const FormationProblem& p : problems) {
           const auto t0 = std::chrono::steady_clock::now();
@@ -144,10 +154,12 @@ int main(int argc, char** argv) {
           s_load.push_back(r.s_load);
           succ += r.success;
           strict += r.strict_success;
+          const bool ok = spacing_feasible(f, 2.0 * default_agent_radius(n));
+          spaced += ok;
           csv += method_name(m) + "," + std::to_string(n) + "," + std::to_string(p.seed) + "," +
                  std::to_string(r.s_load) + "," + std::to_string(r.success) + "," +
                  std::to_string(r.strict_success) + "," + std::to_string(r.all_inside) + "," +
-                 std::to_string(r.max_load_diff) + "\n";
+                 std::to_string(r.max_load_diff) + "," + std::to_string(ok) + "\n";
         }
         const Stats st = stats(s_load);
         const std::string name = method_name(m);
@@ -160,9 +172,10 @@ int main(int argc, char** argv) {
           paper_s = b1;
           paper_sr = b2;
         }
-        std::printf("| %d | %s | %.2f ± %.2f | %s | %.0f %% | %s | %.0f %% | %.2f |\n", n,
+        std::printf("| %d | %s | %.2f ± %.2f | %s | %.0f %% | %s | %.0f %% | %.0f %% | %.2f |\n", n,
                     name.c_str(), st.mean, st.sd, paper_s.c_str(), 100.0 * succ / runs,
-                    paper_sr.c_str(), 100.0 * strict / runs, total_ms / runs);
+                    paper_sr.c_str(), 100.0 * strict / runs, 100.0 * spaced / runs,
+                    total_ms / runs);
       }
     }
     if (!csv_path.empty()) write_file_atomically(csv_path, csv);

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "baselines/test_helpers.h"
@@ -23,26 +24,29 @@ TEST(Ccvt, RobotsCentroidEqualsSampleCoMAndCellsHoldEqualMass) {
       CcvtSettings s;
       const CcvtResult r = equal_mass_cvt(sc.footprint, sc.com, {}, n, s, rng);
       ASSERT_EQ(r.projected, 0) << "n=" << n << " seed=" << seed;
-      ASSERT_EQ(r.samples.size(), static_cast<size_t>(n * s.samples_per_robot));
+      // Capacity m = max(samples_per_robot, ceil(min_total_samples / N)).
+      const int m = std::max(s.samples_per_robot, (s.min_total_samples + n - 1) / n);
+      ASSERT_EQ(r.capacity, m);
+      ASSERT_EQ(r.samples.size(), static_cast<size_t>(n * m));
       const double size = std::sqrt(sc.footprint.area());
       // The robots' mean against the samples' mean, both recomputed here.
       const Vec2 sample_mean = mean_of(r.samples);
       EXPECT_LT(distance(mean_of(r.positions), sample_mean), 1e-9 * size);
       EXPECT_LT(distance(r.sample_com, sample_mean), 1e-12 * size);
-      // Equal capacity: every robot's cell holds exactly samples_per_robot samples.
+      // Equal capacity: every robot's cell holds exactly m samples.
       std::vector<int> count(n, 0);
       for (int a : r.assignment) {
         ASSERT_GE(a, 0);
         ASSERT_LT(a, n);
         ++count[a];
       }
-      for (int c : count) EXPECT_EQ(c, s.samples_per_robot);
+      for (int c : count) EXPECT_EQ(c, m);
       // Every robot sits at its cell's centroid.
       for (int i = 0; i < n; ++i) {
         Vec2 c{};
         for (size_t k = 0; k < r.samples.size(); ++k)
           if (r.assignment[k] == i) c += r.samples[k];
-        EXPECT_LT(distance(c / s.samples_per_robot, r.positions[i]), 1e-12 * size);
+        EXPECT_LT(distance(c / m, r.positions[i]), 1e-12 * size);
       }
       EXPECT_TRUE(r.stable);
     }
@@ -55,6 +59,7 @@ TEST(Ccvt, NoSwapLowersTheEnergyAtTheEnd) {
   Rng rng(4);
   CcvtSettings s;
   s.samples_per_robot = 64;
+  s.min_total_samples = 0;
   const CcvtResult r = equal_mass_cvt(sc.footprint, sc.com, {}, 6, s, rng);
   ASSERT_EQ(r.projected, 0);
   const double tol = 1e-12 * sc.footprint.area();
@@ -73,12 +78,13 @@ TEST(Ccvt, DensityHasTheRequestedCoM) {
   // A shifted CoM: the tilted density's CoM equals it to rounding, and the M samples' mean
   // is within a small fraction of the object's size.
   for (std::uint64_t seed = 0; seed < 10; ++seed) {
-    const Scene sc = generate_scene(Env::kTable4, 10, seed);
+    const int n = seed % 2 ? 3 : 10;
+    const Scene sc = generate_scene(Env::kTable4, n, seed);
     Rng rng(seed);
-    const CcvtResult r = equal_mass_cvt(sc.footprint, sc.com, {}, 10, CcvtSettings{}, rng);
+    const CcvtResult r = equal_mass_cvt(sc.footprint, sc.com, {}, n, CcvtSettings{}, rng);
     const double size = std::sqrt(sc.footprint.area());
     EXPECT_LT(distance(r.density_com, sc.com), 1e-10 * size);
-    EXPECT_LT(distance(r.sample_com, sc.com), 2e-3 * size);
+    EXPECT_LT(distance(r.sample_com, sc.com), 1e-3 * size);
     for (const Vec2& x : r.samples) ASSERT_TRUE(sc.footprint.contains(x));
   }
 }

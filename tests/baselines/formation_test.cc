@@ -110,7 +110,7 @@ TEST(Formation, ReportsDiagnostics) {
   EXPECT_EQ(get(d, "unfinished"), 0.0);
   EXPECT_GE(get(d, "em_iterations"), 1.0);
   EXPECT_EQ(get(c, "stable"), 1.0);
-  EXPECT_EQ(get(c, "samples"), 5.0 * 256);
+  EXPECT_EQ(get(c, "samples"), 5.0 * 820);  // m = max(256, ceil(4096 / 5))
   EXPECT_EQ(make_formation(Method::kCcvt, p), c.positions);
 }
 

@@ -25,6 +25,10 @@ struct CcvtSettings {
   // Capacity m: samples per robot (M = m*N samples in all). Balzer et al. use a few hundred;
   // 256 keeps a cell's centroid within ~1/16 of its diameter of the continuous one.
   int samples_per_robot = 256;
+  // Floor on M for small teams: m is raised to ceil(min_total_samples / N), so that the sample
+  // CoM stays within ~3e-4 of the object's size of the CoM even for N = 3 (at M = 768 it was
+  // ~1e-3), at no noticeable cost (few pairs to swap).
+  int min_total_samples = 4096;
   // Candidates per sample: the density is discretised on a jittered grid of about
   // candidate_factor * M points of the footprint, tilted, then M samples are drawn from it by
   // systematic resampling (scan order), which keeps the sample CoM within a fraction of a grid
@@ -42,6 +46,7 @@ CcvtSettings default_ccvt_settings();
 
 struct CcvtResult {
   std::vector<Vec2> positions;  // final formation: the cells' centroids (projected if outside)
+  int capacity = 0;             // m: samples per cell
   std::vector<Vec2> samples;    // the M = m*N samples of the object's density
   std::vector<int> assignment;  // cell (robot) of every sample; each robot holds exactly m
   Vec2 sample_com;              // mean of the samples, = mean of positions when none projected
