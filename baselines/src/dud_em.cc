@@ -102,6 +102,10 @@ DudEmResult dud_em(const Footprint& footprint, const std::vector<Vec2>& starts,
   const double pad = s.grid_margin + 2 * h;
   region.min -= Vec2{pad, pad};
   region.max += Vec2{pad, pad};
+  require(std::ceil(region.width() / h) * std::ceil(region.height() / h) <= 4e7,
+          "DUD+EM: the start positions lie too far from the footprint for its raster (" +
+              std::to_string(region.width()) + " x " + std::to_string(region.height()) + " m at " +
+              std::to_string(h) + " m pixels)");
   const Raster raster = rasterize_footprint(footprint, region, h);
   const std::vector<Vec2> centers = raster.inside_centers();
   require(!centers.empty(), "DUD+EM: the footprint covers no pixel centre; refine the raster");

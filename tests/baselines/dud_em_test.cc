@@ -142,6 +142,7 @@ TEST(DudEm, RejectsBadInput) {
   Rng rng(1);
   EXPECT_THROW(dud_em(f, {}, DudEmSettings{}, rng), InputError);
   EXPECT_THROW(dud_em(f, {{std::nan(""), 0.0}}, DudEmSettings{}, rng), InputError);
+  EXPECT_THROW(dud_em(f, {{1e5, 0.0}}, DudEmSettings{}, rng), InputError);  // raster too big
   DudEmSettings bad;
   bad.filter = 0;
   EXPECT_THROW(dud_em(f, {{0.3, 0.3}}, bad, rng), InputError);
