@@ -1,5 +1,6 @@
 // `formbench formation` (SPEC §7): a baseline formation for an instance, with the load metrics
 // of its targets, and optionally a figure comparing every baseline on the instance.
+#include <cstdio>
 #include <iostream>
 #include <memory>
 

@@ -5,5 +5,6 @@ formbench_add_test(baselines_test
   dud_em_test.cc
   ccvt_test.cc
   formation_test.cc
+  figure_test.cc
   LIBS formbench::baselines formbench::lib)
 formbench_add_test(formation_cli_test formation_cli_test.cc LIBS formbench::lib)

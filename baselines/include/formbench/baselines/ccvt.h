@@ -42,8 +42,10 @@ struct CcvtSettings {
   int max_newton_iterations = 100;
 };
 
+// The defaults above, spelled out for callers that prefer a function.
 CcvtSettings default_ccvt_settings();
 
+// What equal_mass_cvt computed: the formation and everything needed to check it.
 struct CcvtResult {
   std::vector<Vec2> positions;  // final formation: the cells' centroids (projected if outside)
   int capacity = 0;             // m: samples per cell

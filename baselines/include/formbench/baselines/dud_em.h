@@ -74,6 +74,7 @@ struct DudEmSettings {
 // The defaults above, spelled out for callers that prefer a function.
 DudEmSettings default_dud_em_settings();
 
+// What dud_em computed: the formation, the DUD end state and the EM (Lloyd) history.
 struct DudEmResult {
   std::vector<Vec2> positions;      // final formation, robot order of the starts
   std::vector<Vec2> dud_positions;  // positions at the end of the DUD phase (all inside)

@@ -9,6 +9,7 @@
 
 namespace formbench::baselines {
 
+// One panel of a figure: a titled formation.
 struct FormationPanel {
   std::string title;            // e.g. the method's name and its S_load
   std::vector<Vec2> positions;  // the robots of this formation

@@ -9,6 +9,7 @@
 
 namespace formbench::baselines {
 
+// Parameters of the Random baseline.
 struct RandomSettings {
   // Rejection budget per robot. The acceptance rate is area / bounding-box area (at least a
   // few per cent for any sensible footprint), so 1e6 draws only fail for degenerate shapes.

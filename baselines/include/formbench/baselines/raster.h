@@ -32,6 +32,7 @@ struct Raster {
   bool inside_at(Vec2 p) const;
   // The centres of all inside pixels, row-major order.
   std::vector<Vec2> inside_centers() const;
+  // The number of inside pixels.
   int inside_count() const;
 };
 
