@@ -48,8 +48,9 @@ struct DudEmSettings {
   // damps the oscillation of robots pushed against each other within a few steps.
   double filter = 0.3;
   // A robot inside the shape never steps out of it (the object's edge acts as a wall; it
-  // slides along it axis-wise). Without this, repulsion pushes boundary robots out and the
-  // attraction pulls them back for ever, and "all inside" is never reached.
+  // slides along it axis-wise). Without it, repulsion pushes boundary robots out and the
+  // attraction pulls them back, so they hover across the edge; measured on 12 Table IV runs,
+  // 1 then never met the stall criterion within max_dud_steps.
   bool inside_wall = true;
   // Stall: all robots inside and every robot moved less than stall_tolerance pixels per step
   // for stall_steps consecutive steps.
