@@ -6,8 +6,8 @@
 
 #include <gtest/gtest.h>
 
-#include "tests/bench/test_helpers.h"
 #include "formbench/bench/figures.h"
+#include "tests/bench/test_helpers.h"
 
 namespace formbench::bench {
 namespace {

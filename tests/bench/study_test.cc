@@ -7,11 +7,11 @@
 
 #include <gtest/gtest.h>
 
-#include "tests/bench/test_helpers.h"
 #include "formbench/bench/report.h"
 #include "formbench/lib/error.h"
 #include "formbench/lib/load_model.h"
 #include "formbench/lib/random.h"
+#include "tests/bench/test_helpers.h"
 
 namespace formbench::bench {
 namespace {
