@@ -10,6 +10,7 @@
 #include <fmt/format.h>
 
 #include "cli_common.h"
+#include "formbench/baselines/formation.h"
 #include "formbench/bench/compare.h"
 #include "formbench/bench/figures.h"
 #include "formbench/bench/report.h"
@@ -34,10 +35,17 @@ namespace {
 
 MethodRegistry cli_registry() {
   MethodRegistry reg = bench::builtin_registry();
-  // baselines: reg.register_method("random", [](const bench::RunSpec& r, const Scene& s) {...});
-  reg.register_unavailable("random", "needs the baselines module (not available yet)");
-  reg.register_unavailable("dud_em", "needs the baselines module (not available yet)");
-  reg.register_unavailable("ccvt", "needs the baselines module (not available yet)");
+  for (const baselines::Method m : baselines::all_methods()) {
+    const std::string name = baselines::method_name(m);
+    reg.register_method(
+        name,
+        [m](const bench::RunSpec& r, const Scene& scene) {
+          baselines::FormationProblem problem = baselines::problem_from_scene(scene);
+          problem.seed = r.method_seed;
+          return baselines::make_formation(m, problem);
+        },
+        json{{"module", "baselines"}, {"method", name}});
+  }
   // policy: reg.register_family("policy", [](const std::string& file) {...}); and "scripted".
   reg.register_unavailable("policy:",
                            "needs --policy rollouts from the policy module (not available yet)");
