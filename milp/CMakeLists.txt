@@ -1,8 +1,18 @@
 # formbench::milp — the L1-closest balanced formation: own LP solver and branch-and-bound.
-# Depends on: formbench::lib.
-add_library(formbench_milp src/milp_placeholder.cc)
+# Depends on: formbench::lib; Eigen (dense basis inverse of the dual simplex); GMP/gmpxx
+# (exact rational certification: re-solve of the incumbent's basis, Neumaier-Shcherbina bounds).
+pkg_check_modules(GMPXX REQUIRED IMPORTED_TARGET gmpxx)
+add_library(formbench_milp
+  src/dual_simplex.cc
+  src/formation.cc
+  src/exact.cc
+  src/export.cc
+  src/cbc.cc
+  src/instances.cc
+)
 add_library(formbench::milp ALIAS formbench_milp)
 target_include_directories(formbench_milp PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_compile_features(formbench_milp PUBLIC cxx_std_17)
-target_link_libraries(formbench_milp PUBLIC formbench::lib PRIVATE formbench_warnings)
+target_link_libraries(formbench_milp PUBLIC formbench::lib Eigen3::Eigen
+  PRIVATE PkgConfig::GMPXX formbench_warnings)

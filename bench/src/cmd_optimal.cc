@@ -1,8 +1,218 @@
-// Subcommands of this group arrive with their module; none is registered yet.
+// `formbench optimal` (SPEC §7) and `formbench bench-milp`, the formbench-vs-CBC benchmark of
+// the exact solver (issue 3).
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#include <fmt/format.h>
+
 #include "cli_common.h"
+#include "formbench/lib/error.h"
+#include "formbench/lib/instance.h"
+#include "formbench/lib/load_model.h"
+#include "formbench/milp/cbc.h"
+#include "formbench/milp/export.h"
+#include "formbench/milp/formation.h"
+#include "formbench/milp/instances.h"
 
 namespace formbench::cli {
+namespace {
 
-void add_milp_commands(CLI::App& /*app*/, Action* /*action*/) {}
+nlohmann::json finite_or_null(double v) {
+  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+}
+
+nlohmann::json result_json(const Instance& inst, const milp::FormationResult& r) {
+  nlohmann::json targets = nlohmann::json::array(), exact = nlohmann::json::array();
+  for (const Vec2& t : r.targets) targets.push_back({t.x, t.y});
+  for (const auto& [x, y] : r.exact_targets) exact.push_back({x, y});
+  nlohmann::json j = {{"status", milp::status_name(r.status)},
+                      {"objective", finite_or_null(r.objective)},
+                      {"bound", finite_or_null(r.bound)},
+                      {"gap", finite_or_null(r.gap)},
+                      {"targets", targets},
+                      {"exact_targets", exact},
+                      {"nodes", r.nodes},
+                      {"lp_iterations", r.lp_iterations},
+                      {"time_s", r.time_s},
+                      {"certified", r.certified},
+                      {"exact_feasible", r.exact_feasible},
+                      {"safe_bound", finite_or_null(r.safe_bound)},
+                      {"n", inst.robots.size()},
+                      {"spacing", inst.spacing}};
+  if (!r.targets.empty())
+    j["s_load"] = evaluate_loads(inst.footprint, inst.com, r.targets).s_load;
+  return j;
+}
+
+std::vector<int> parse_int_list(const std::string& s, const std::string& what) {
+  std::vector<int> out;
+  std::stringstream ss(s);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    try {
+      size_t used = 0;
+      const int v = std::stoi(item, &used);
+      require(used == item.size() && v >= 1, "");
+      out.push_back(v);
+    } catch (const std::exception&) {
+      throw InputError(what + ": '" + item + "' is not a positive integer");
+    }
+  }
+  require(!out.empty(), what + " is empty");
+  return out;
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return NAN;
+  std::sort(v.begin(), v.end());
+  const size_t k = v.size() / 2;
+  return v.size() % 2 ? v[k] : 0.5 * (v[k - 1] + v[k]);
+}
+
+}  // namespace
+
+void add_milp_commands(CLI::App& app, Action* action) {
+  {
+    struct Opts {
+      std::string instance, export_lp, export_mps;
+      bool no_certify = false;
+      Format format = Format::kText;
+      milp::Settings settings = milp::default_settings();
+    };
+    auto o = std::make_shared<Opts>();
+    CLI::App* cmd = app.add_subcommand(
+        "optimal", "Exact L1-closest balanced formation (own branch-and-bound, certified)");
+    cmd->add_option("--instance", o->instance, "Instance JSON file")->required();
+    for (const milp::OptionInfo& info : milp::settings_table())
+      cmd->add_option(std::string("--") + info.name, o->settings.*(info.member), info.description)
+          ->capture_default_str();
+    cmd->add_option("--export-lp", o->export_lp, "Also write the big-M MILP in CPLEX-LP format");
+    cmd->add_option("--export-mps", o->export_mps, "Also write the big-M MILP in MPS format");
+    cmd->add_flag("--no-certify", o->no_certify, "Skip the exact rational certification");
+    add_format_option(cmd, &o->format);
+    on_run(cmd, action, [o]() {
+      const Instance inst = read_instance(o->instance);
+      milp::validate_settings(o->settings);
+      o->settings.certify = !o->no_certify;
+      if (!o->export_lp.empty()) write_file_atomically(o->export_lp, milp::milp_as_lp(inst));
+      if (!o->export_mps.empty()) write_file_atomically(o->export_mps, milp::milp_as_mps(inst));
+      const milp::FormationResult r = milp::closest_balanced_formation(inst, o->settings);
+      if (!r.call_ok) throw InputError(o->instance + ": " + r.call_error);
+      if (o->format == Format::kJson) {
+        print_json(result_json(inst, r));
+      } else {
+        std::cout << "status " << milp::status_name(r.status) << ", objective "
+                  << fmt::format("{:.12g}", r.objective) << ", bound "
+                  << fmt::format("{:.12g}", r.bound) << ", gap " << r.gap << ", " << r.nodes
+                  << " nodes, " << r.lp_iterations << " LP iterations, "
+                  << fmt::format("{:.4f}", r.time_s) << " s, certified "
+                  << (r.certified ? "yes" : "no") << "\n";
+        for (size_t i = 0; i < r.targets.size(); ++i)
+          std::cout << "robot " << i << ": (" << inst.robots[i].x << ", " << inst.robots[i].y
+                    << ") -> (" << fmt::format("{:.12g}", r.targets[i].x) << ", "
+                    << fmt::format("{:.12g}", r.targets[i].y) << ")\n";
+      }
+      return 0;
+    });
+  }
+  {
+    struct Opts {
+      std::string ns = "3,5,10,15,20", shapes = "rect,star", csv;
+      int instances = 20;
+      std::uint64_t seed = 1;
+      double time_limit = 60;
+      Format format = Format::kText;
+    };
+    auto o = std::make_shared<Opts>();
+    CLI::App* cmd = app.add_subcommand(
+        "bench-milp", "Benchmark the exact solver against CBC on seeded instances");
+    cmd->add_option("--n", o->ns, "Team sizes, comma separated")->capture_default_str();
+    cmd->add_option("--shapes", o->shapes, "Footprints: rect (Table IV), star (E5 with cavities)")
+        ->capture_default_str();
+    cmd->add_option("--instances", o->instances, "Instances per N and shape")->capture_default_str();
+    cmd->add_option("--seed", o->seed, "First seed")->capture_default_str();
+    cmd->add_option("--time-limit", o->time_limit, "Per-solve limit for both solvers, seconds")
+        ->capture_default_str();
+    cmd->add_option("--csv", o->csv, "Write every run to this CSV file");
+    add_format_option(cmd, &o->format);
+    on_run(cmd, action, [o]() {
+      const std::vector<int> ns = parse_int_list(o->ns, "--n");
+      require(o->instances >= 1, "--instances must be at least 1");
+      std::vector<milp::InstanceShape> shapes;
+      {
+        std::stringstream ss(o->shapes);
+        std::string s;
+        while (std::getline(ss, s, ',')) shapes.push_back(milp::parse_instance_shape(s));
+      }
+      milp::Settings settings = milp::default_settings();
+      settings.time_limit_s = o->time_limit;
+      std::ostringstream csv;
+      csv << "shape,n,seed,formbench_status,formbench_objective,formbench_time_s,formbench_nodes,"
+             "certified,cbc_status,cbc_objective,cbc_time_s,agree\n";
+      nlohmann::json rows = nlohmann::json::array();
+      if (o->format == Format::kText)
+        std::cout << "shape  N  runs | formbench median/max s | CBC median/max s | median ratio "
+                     "| optimal fb/cbc | certified | disagree\n";
+      for (milp::InstanceShape shape : shapes)
+        for (int n : ns) {
+          std::vector<double> tf, tc, ratio;
+          int opt_f = 0, opt_c = 0, cert = 0, disagree = 0;
+          for (int k = 0; k < o->instances; ++k) {
+            const std::uint64_t seed = o->seed + static_cast<std::uint64_t>(k);
+            const Instance inst = milp::benchmark_instance(shape, n, seed);
+            const milp::FormationResult r = milp::closest_balanced_formation(inst, settings);
+            const milp::CbcResult c = milp::solve_with_cbc(inst, o->time_limit);
+            require(c.ran, "bench-milp: " + c.message);
+            const bool fo = r.status == milp::SolveStatus::kOptimal;
+            const bool co = c.status == "optimal";
+            const bool agree =
+                (fo && co && std::fabs(r.objective - c.objective) <= 1e-6) ||
+                (r.status == milp::SolveStatus::kInfeasible && c.status == "infeasible");
+            opt_f += fo || r.status == milp::SolveStatus::kInfeasible;
+            opt_c += co || c.status == "infeasible";
+            cert += r.certified;
+            if (fo && co && !agree) ++disagree;
+            tf.push_back(r.time_s);
+            tc.push_back(c.time_s);
+            ratio.push_back(c.time_s / std::max(r.time_s, 1e-6));
+            csv << (shape == milp::InstanceShape::kRectangles ? "rect" : "star") << "," << n << ","
+                << seed << "," << milp::status_name(r.status) << ","
+                << fmt::format("{:.12g}", r.objective) << "," << r.time_s << "," << r.nodes << ","
+                << r.certified << "," << c.status << "," << fmt::format("{:.12g}", c.objective)
+                << "," << c.time_s << "," << agree << "\n";
+            std::cerr << "." << std::flush;
+          }
+          std::cerr << "\n";
+          const char* sname = shape == milp::InstanceShape::kRectangles ? "rect" : "star";
+          nlohmann::json row = {{"shape", sname},
+                                {"n", n},
+                                {"runs", o->instances},
+                                {"formbench_median_s", median(tf)},
+                                {"formbench_max_s", *std::max_element(tf.begin(), tf.end())},
+                                {"cbc_median_s", median(tc)},
+                                {"cbc_max_s", *std::max_element(tc.begin(), tc.end())},
+                                {"median_ratio", median(ratio)},
+                                {"formbench_proven", opt_f},
+                                {"cbc_proven", opt_c},
+                                {"certified", cert},
+                                {"disagree", disagree}};
+          rows.push_back(row);
+          if (o->format == Format::kText)
+            std::cout << fmt::format(
+                "{:5} {:2} {:5} | {:10.4f} {:10.4f} | {:7.3f} {:7.3f} | {:10.1f}x | {:5}/{:<5} | "
+                "{:5} | {}\n",
+                sname, n, o->instances, median(tf), row["formbench_max_s"].get<double>(),
+                median(tc), row["cbc_max_s"].get<double>(), median(ratio), opt_f, opt_c, cert,
+                disagree);
+        }
+      if (!o->csv.empty()) write_file_atomically(o->csv, csv.str());
+      if (o->format == Format::kJson) print_json({{"rows", rows}});
+      return 0;
+    });
+  }
+}
 
 }  // namespace formbench::cli

@@ -1,0 +1,24 @@
+// Runs the external CBC solver (Debian coinor-cbc, `cbc` on PATH) on the exported big-M MILP,
+// for the differential tests and the formbench-vs-CBC benchmark. Not used by the solver.
+#pragma once
+
+#include <string>
+
+#include "formbench/lib/instance.h"
+
+namespace formbench::milp {
+
+struct CbcResult {
+  bool ran = false;         // the cbc process ran and wrote a solution file
+  std::string status;       // "optimal", "infeasible", "time_limit", or CBC's first word
+  double objective = 0;     // when a solution was found
+  double time_s = 0;        // wall clock of the whole cbc process
+  std::string message;      // why it did not run, when !ran
+};
+
+// Writes the instance's MILP as MPS to a temporary file, runs
+// `cbc FILE -ratioGap 0 -allowableGap 1e-9 -sec T -solve -solu OUT`, parses OUT and removes
+// both files. time_limit_s bounds CBC's own search.
+CbcResult solve_with_cbc(const Instance& instance, double time_limit_s = 600);
+
+}  // namespace formbench::milp

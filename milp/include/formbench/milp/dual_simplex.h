@@ -1,0 +1,71 @@
+// formbench's own LP solver: a bounded dual simplex on a dense basis inverse (Eigen). The
+// branch-and-bound of formation.h solves thousands of tiny LPs (4N boxed columns, a few dozen
+// rows) that differ from their parent by one bound change or one added row, so the solver is
+// built for warm starts: every column is boxed, the slack basis is always dual feasible, and a
+// parent's basis stays dual feasible after tightening bounds or appending rows.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Dense>
+
+namespace formbench::milp {
+
+// Tolerances and limits of the dual simplex, in the units of the LP data (metres here).
+struct LpSettings {
+  double primal_feasibility_tolerance = 1e-9;  // a basic value may leave its bounds by this much
+  double dual_feasibility_tolerance = 1e-9;    // a reduced cost may have the wrong sign by this
+  double pivot_tolerance = 1e-9;               // smallest |alpha| accepted in the ratio test
+  int max_iterations = 20000;                  // per solve; then kIterationLimit
+  int refactor_interval = 40;                  // recompute B^-1 by LU every this many pivots
+};
+
+// The default settings (the values above), for symmetry with the MILP settings.
+LpSettings default_lp_settings();
+
+// An LP   minimise c^T x  subject to  row_lower <= A x <= row_upper,  col_lower <= x <= col_upper.
+// Every column must have finite bounds (the warm-start and safe-bound arguments need it); rows
+// may have infinite bounds (+-HUGE_VAL), and row_lower == row_upper makes an equality.
+struct LpProblem {
+  Eigen::MatrixXd a;  // rows x cols, dense
+  Eigen::VectorXd cost;
+  Eigen::VectorXd col_lower, col_upper;
+  Eigen::VectorXd row_lower, row_upper;
+  int num_rows() const { return static_cast<int>(a.rows()); }
+  int num_cols() const { return static_cast<int>(a.cols()); }
+};
+
+// What the LP turned out to be (the call itself always "works"; bad data is a precondition).
+enum class LpStatus { kOptimal, kInfeasible, kIterationLimit, kNumericalTrouble };
+
+// Status of one variable in a basis. Variables 0..cols-1 are the columns, cols..cols+rows-1 the
+// rows' logical variables (the row activity A_r x).
+enum class VarStatus : std::int8_t { kBasic, kAtLower, kAtUpper };
+
+// A basis: the status of every column and every row's logical, in that order.
+using Basis = std::vector<VarStatus>;
+
+struct LpResult {
+  LpStatus status = LpStatus::kNumericalTrouble;
+  double objective = 0;       // c^T x when optimal
+  Eigen::VectorXd x;          // column values
+  Eigen::VectorXd row_dual;   // y with c - A^T y = reduced costs (optimal), or a Farkas ray
+  Basis basis;                // final basis (columns, then rows)
+  int iterations = 0;
+};
+
+// Solves problem by the bounded dual simplex. When warm_start holds a basis of the right size
+// (rows appended since it was taken are made basic by extend_basis), it is the start; a basis
+// that is singular or not dual feasible falls back to the slack basis, which always is, since
+// all columns are boxed. On kInfeasible, row_dual is a Farkas ray y: no x in the column box has
+// A x in the row box while y^T A x is outside the range the row box allows (formation.cc checks
+// this exactly). The result is deterministic.
+LpResult solve_lp(const LpProblem& problem, const Basis* warm_start,
+                  const LpSettings& settings = default_lp_settings());
+
+// The basis of an LP with the same columns and old_rows rows, extended to new_rows rows by
+// making the appended rows' logicals basic (which keeps a dual feasible basis dual feasible).
+Basis extend_basis(const Basis& basis, int num_cols, int old_rows, int new_rows);
+
+}  // namespace formbench::milp

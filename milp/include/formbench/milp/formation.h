@@ -1,0 +1,103 @@
+// The exact L1-closest balanced formation (SPEC §3, paper §IV-C): formbench's own
+// branch-and-bound over the MILP's disjunctions, on the dual simplex of dual_simplex.h, with
+// certified answers (exact rational feasibility and a Neumaier-Shcherbina safe bound).
+//
+//   minimise   sum_i |x_i - X_i| + |y_i - Y_i|
+//   subject to q_i = (X_i, Y_i) in F,   (1/N) sum_i q_i = c,
+//              |X_i - X_j| >= s  or  |Y_i - Y_j| >= s  for all i < j.
+//
+// The centroid row is the paper's equal-load condition: with all robots inside, the loads of
+// Eq. 14-16 are all 1/N exactly when the robots' centroid is the CoM (SPEC §2).
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "formbench/lib/instance.h"
+#include "formbench/milp/dual_simplex.h"
+
+namespace formbench::milp {
+
+// Settings of closest_balanced_formation. Each numeric option also appears in
+// settings_table(), which the CLI reads, so names, bounds and defaults live in one place.
+struct Settings {
+  double time_limit_s = 60.0;  // wall-clock seconds; then status kTimeLimit
+  double node_limit = 1e7;     // branch-and-bound nodes; then status kNodeLimit
+  // Optimality: stop when objective - bound <= max(absolute_gap, relative_gap * |objective|).
+  double absolute_gap = 1e-8;  // metres of total L1 transport
+  double relative_gap = 0.0;
+  // A constraint counts as satisfied by an LP point when violated by at most this (metres).
+  double feasibility_tolerance = 1e-9;
+  // Exact certification (rational re-solve of the final leaf, safe bounds of every leaf).
+  bool certify = true;
+  // Debug-solution mode: a known optimum (targets in robot order). Every node that contains it
+  // and is pruned by infeasibility, or by a bound above its objective while the incumbent is
+  // worse, is counted in FormationResult::debug_violations.
+  std::optional<std::vector<Vec2>> debug_solution;
+  LpSettings lp = default_lp_settings();
+};
+
+// The default settings (the values above).
+Settings default_settings();
+
+// One numeric option of Settings: name (as on the command line), a one-line description, the
+// accepted range and the default, and the member it sets.
+struct OptionInfo {
+  const char* name;
+  const char* description;
+  double min_value;
+  double max_value;
+  double default_value;
+  double Settings::*member;
+};
+
+// The numeric options of Settings, in a fixed order.
+const std::vector<OptionInfo>& settings_table();
+
+// Throws InputError naming the option when a numeric setting is outside its range.
+void validate_settings(const Settings& settings);
+
+// What the model turned out to be. New outcomes are appended at the end.
+enum class SolveStatus { kOptimal, kInfeasible, kTimeLimit, kNodeLimit, kNumericalTrouble };
+
+// "optimal", "infeasible", "time_limit", "node_limit", "numerical_trouble".
+std::string status_name(SolveStatus status);
+
+struct FormationResult {
+  // Whether the call worked (settings valid); the model's outcome is `status`.
+  bool call_ok = true;
+  std::string call_error;
+  SolveStatus status = SolveStatus::kNumericalTrouble;
+  double objective = HUGE_VAL;  // total L1 transport of `targets` (exact value, rounded)
+  double bound = -HUGE_VAL;     // best lower bound (the safe bound when certified)
+  double gap = HUGE_VAL;        // (objective - bound) / max(|objective|, 1e-9), 0 when closed
+  std::vector<Vec2> targets;    // robot order; empty without an incumbent
+  // The same targets as exact rationals "p/q": they satisfy every constraint exactly (doubles
+  // are their nearest roundings, within one ulp, which can miss the centroid by ~1e-17).
+  std::vector<std::pair<std::string, std::string>> exact_targets;
+  long nodes = 0;
+  long lp_iterations = 0;
+  double time_s = 0;
+  bool exact_feasible = false;   // exact_targets pass the exact feasibility check
+  double safe_bound = -HUGE_VAL; // Neumaier-Shcherbina bound over all leaves (rational)
+  bool certified = false;        // exact_feasible, and safe_bound closes the gap
+  long debug_violations = 0;     // debug-solution mode only
+  std::string debug_message;     // first violation, when any
+};
+
+// Solves the instance's L1-closest balanced formation to proven optimality (or infeasibility),
+// within the settings' limits. Rectangle-union footprints use one disjunct per rectangle;
+// other polygons one per convex piece of Footprint::convex_decomposition(). Spacing is the
+// instance's `spacing` (L-infinity). Deterministic.
+FormationResult closest_balanced_formation(const Instance& instance,
+                                           const Settings& settings = default_settings());
+
+// Independent exact check (GMP rationals) that targets, given as decimal or "p/q" strings, lie
+// in the footprint (boundary included; exact point-in-polygon-with-holes), have their centroid
+// exactly at the CoM, and are L-infinity apart by at least the spacing. Returns an empty string
+// when all hold, else a description of the first violation.
+std::string exact_feasibility_violation(
+    const Instance& instance, const std::vector<std::pair<std::string, std::string>>& targets);
+
+}  // namespace formbench::milp

@@ -1,0 +1,60 @@
+#include "formbench/milp/cbc.h"
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <unistd.h>
+
+#include "formbench/milp/export.h"
+
+namespace formbench::milp {
+
+CbcResult solve_with_cbc(const Instance& instance, double time_limit_s) {
+  CbcResult res;
+  char dir_template[] = "/tmp/formbench_cbc_XXXXXX";
+  const char* dir = mkdtemp(dir_template);
+  if (!dir) {
+    res.message = "cannot create a temporary directory";
+    return res;
+  }
+  const std::string mps = std::string(dir) + "/model.mps", sol = std::string(dir) + "/model.sol";
+  {
+    std::ofstream f(mps);
+    f << milp_as_mps(instance);
+  }
+  std::ostringstream cmd;
+  cmd << "cbc " << mps << " -ratioGap 0 -allowableGap 1e-9 -sec " << time_limit_s
+      << " -solve -solu " << sol << " > " << dir << "/log.txt 2>&1";
+  const auto t0 = std::chrono::steady_clock::now();
+  const int rc = std::system(cmd.str().c_str());
+  res.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::ifstream in(sol);
+  std::string first;
+  if (rc == 0 && std::getline(in, first)) {
+    res.ran = true;
+    std::istringstream ls(first);
+    std::string word;
+    ls >> word;
+    if (word == "Optimal")
+      res.status = "optimal";
+    else if (word == "Infeasible" || first.find("infeasible") != std::string::npos)
+      res.status = "infeasible";
+    else if (word == "Stopped")
+      res.status = "time_limit";
+    else
+      res.status = word;
+    const size_t pos = first.find("objective value");
+    if (pos != std::string::npos) res.objective = std::atof(first.c_str() + pos + 15);
+  } else {
+    res.message = "cbc did not run (exit " + std::to_string(rc) + ")";
+  }
+  std::remove(mps.c_str());
+  std::remove(sol.c_str());
+  std::remove((std::string(dir) + "/log.txt").c_str());
+  rmdir(dir);
+  return res;
+}
+
+}  // namespace formbench::milp

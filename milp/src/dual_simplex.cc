@@ -1,0 +1,289 @@
+#include "formbench/milp/dual_simplex.h"
+
+#include <cmath>
+
+namespace formbench::milp {
+
+LpSettings default_lp_settings() { return LpSettings{}; }
+
+Basis extend_basis(const Basis& basis, int num_cols, int old_rows, int new_rows) {
+  Basis b(basis.begin(), basis.begin() + num_cols + old_rows);
+  b.resize(num_cols + new_rows, VarStatus::kBasic);
+  return b;
+}
+
+namespace {
+
+// The working state of one solve. Variables j < n are columns; j >= n is row j-n's logical,
+// whose column in [A | -I] is -e_{j-n}, so that [A | -I] (x, s) = 0.
+class Solver {
+ public:
+  Solver(const LpProblem& p, const LpSettings& s) : p_(p), s_(s) {
+    m_ = p.num_rows();
+    n_ = p.num_cols();
+    lo_.resize(n_ + m_);
+    hi_.resize(n_ + m_);
+    cost_ = Eigen::VectorXd::Zero(n_ + m_);
+    for (int j = 0; j < n_; ++j) {
+      lo_[j] = p.col_lower[j];
+      hi_[j] = p.col_upper[j];
+      cost_[j] = p.cost[j];
+    }
+    for (int r = 0; r < m_; ++r) {
+      lo_[n_ + r] = p.row_lower[r];
+      hi_[n_ + r] = p.row_upper[r];
+    }
+  }
+
+  LpResult run(const Basis* warm) {
+    LpResult res;
+    bool ok = false;
+    if (warm && static_cast<int>(warm->size()) == n_ + m_) ok = install(*warm);
+    if (!ok) {
+      Basis cold(n_ + m_, VarStatus::kAtLower);
+      for (int r = 0; r < m_; ++r) cold[n_ + r] = VarStatus::kBasic;
+      if (!install(cold)) {
+        res.status = LpStatus::kNumericalTrouble;
+        return res;
+      }
+    }
+    int since_refactor = 0;
+    for (int iter = 0;; ++iter) {
+      res.iterations = iter;
+      if (since_refactor >= s_.refactor_interval) {
+        if (!factor()) {
+          res.status = LpStatus::kNumericalTrouble;
+          return res;
+        }
+        since_refactor = 0;
+      }
+      compute_duals();
+      if (!fix_dual_infeasibilities()) {
+        res.status = LpStatus::kNumericalTrouble;
+        return res;
+      }
+      compute_primal();
+      // Leaving row: largest infeasibility relative to the dual steepest-edge weight
+      // ||e_p^T B^-1||^2, computed exactly (the basis is tiny).
+      int leave = -1;
+      double best = 0, sigma = 0;
+      for (int r = 0; r < m_; ++r) {
+        const int v = head_[r];
+        double infeas = 0, sg = 0;
+        if (xb_[r] < lo_[v] - s_.primal_feasibility_tolerance) {
+          infeas = lo_[v] - xb_[r];
+          sg = 1;
+        } else if (xb_[r] > hi_[v] + s_.primal_feasibility_tolerance) {
+          infeas = xb_[r] - hi_[v];
+          sg = -1;
+        }
+        if (sg == 0) continue;
+        const double score = infeas * infeas / binv_.row(r).squaredNorm();
+        if (score > best) {
+          best = score;
+          leave = r;
+          sigma = sg;
+        }
+      }
+      if (leave < 0) {
+        finish(&res);
+        res.status = LpStatus::kOptimal;
+        return res;
+      }
+      if (iter >= s_.max_iterations) {
+        finish(&res);
+        res.status = LpStatus::kIterationLimit;
+        return res;
+      }
+      const Eigen::VectorXd rho = binv_.row(leave).transpose();
+      // Harris two-pass ratio test over the nonbasic, non-fixed variables.
+      alpha_.assign(n_ + m_, 0.0);
+      double theta_max = HUGE_VAL;
+      for (int j = 0; j < n_ + m_; ++j) {
+        if (status_[j] == VarStatus::kBasic || lo_[j] == hi_[j]) continue;
+        const double a = sigma * column_dot(rho, j);
+        alpha_[j] = a;
+        double dj;
+        if (status_[j] == VarStatus::kAtLower) {
+          if (a >= -s_.pivot_tolerance) continue;
+          dj = d_[j];
+        } else {
+          if (a <= s_.pivot_tolerance) continue;
+          dj = -d_[j];
+        }
+        theta_max = std::min(theta_max, (dj + s_.dual_feasibility_tolerance) / std::fabs(a));
+      }
+      if (theta_max == HUGE_VAL) {
+        // Dual unbounded: the row is a Farkas certificate of primal infeasibility.
+        finish(&res);
+        res.row_dual = rho * sigma;
+        res.status = LpStatus::kInfeasible;
+        return res;
+      }
+      int enter = -1;
+      double best_alpha = 0;
+      for (int j = 0; j < n_ + m_; ++j) {
+        if (status_[j] == VarStatus::kBasic || lo_[j] == hi_[j]) continue;
+        const double a = alpha_[j];
+        double dj;
+        if (status_[j] == VarStatus::kAtLower) {
+          if (a >= -s_.pivot_tolerance) continue;
+          dj = d_[j];
+        } else {
+          if (a <= s_.pivot_tolerance) continue;
+          dj = -d_[j];
+        }
+        if (std::max(dj, 0.0) / std::fabs(a) <= theta_max && std::fabs(a) > best_alpha) {
+          best_alpha = std::fabs(a);
+          enter = j;
+        }
+      }
+      if (enter < 0) {
+        res.status = LpStatus::kNumericalTrouble;
+        return res;
+      }
+      // Pivot: the leaving variable goes to the bound it violated.
+      const int leaving_var = head_[leave];
+      Eigen::VectorXd aq = binv_ * column(enter);
+      const double piv = aq[leave];
+      if (std::fabs(piv) < s_.pivot_tolerance) {
+        res.status = LpStatus::kNumericalTrouble;
+        return res;
+      }
+      status_[leaving_var] = sigma > 0 ? VarStatus::kAtLower : VarStatus::kAtUpper;
+      status_[enter] = VarStatus::kBasic;
+      head_[leave] = enter;
+      const Eigen::RowVectorXd prow = binv_.row(leave) / piv;
+      for (int r = 0; r < m_; ++r)
+        if (r != leave && aq[r] != 0.0) binv_.row(r) -= aq[r] * prow;
+      binv_.row(leave) = prow;
+      ++since_refactor;
+    }
+  }
+
+ private:
+  Eigen::VectorXd column(int j) const {
+    if (j < n_) return p_.a.col(j);
+    Eigen::VectorXd e = Eigen::VectorXd::Zero(m_);
+    e[j - n_] = -1.0;
+    return e;
+  }
+  double column_dot(const Eigen::VectorXd& v, int j) const {
+    return j < n_ ? v.dot(p_.a.col(j)) : -v[j - n_];
+  }
+  double value(int j) const {
+    return status_[j] == VarStatus::kAtUpper ? hi_[j] : lo_[j];
+  }
+
+  // Installs a basis: exactly m basic variables, finite bounds on the nonbasic ones, and a
+  // nonsingular B. Returns false otherwise.
+  bool install(const Basis& b) {
+    status_ = b;
+    head_.clear();
+    for (int j = 0; j < n_ + m_; ++j) {
+      if (status_[j] == VarStatus::kBasic) {
+        head_.push_back(j);
+      } else if (!std::isfinite(value(j))) {
+        // A nonbasic variable must sit at a finite bound; take the other one if it is finite.
+        status_[j] = status_[j] == VarStatus::kAtLower ? VarStatus::kAtUpper : VarStatus::kAtLower;
+        if (!std::isfinite(value(j))) return false;
+      }
+    }
+    if (static_cast<int>(head_.size()) != m_) return false;
+    if (!factor()) return false;
+    compute_duals();
+    // Logicals with one infinite bound cannot be flipped: the basis must already be dual
+    // feasible for them.
+    for (int j = n_; j < n_ + m_; ++j) {
+      if (status_[j] == VarStatus::kBasic) continue;
+      const bool wrong = status_[j] == VarStatus::kAtLower
+                             ? d_[j] < -s_.dual_feasibility_tolerance
+                             : d_[j] > s_.dual_feasibility_tolerance;
+      if (wrong && !(std::isfinite(lo_[j]) && std::isfinite(hi_[j]))) return false;
+    }
+    return true;
+  }
+
+  bool factor() {
+    if (m_ == 0) {
+      binv_.resize(0, 0);
+      return true;
+    }
+    Eigen::MatrixXd bm(m_, m_);
+    for (int r = 0; r < m_; ++r) bm.col(r) = column(head_[r]);
+    Eigen::FullPivLU<Eigen::MatrixXd> lu(bm);
+    if (!lu.isInvertible() || lu.rcond() < 1e-12) return false;
+    binv_ = lu.inverse();
+    return true;
+  }
+
+  void compute_duals() {
+    Eigen::VectorXd cb(m_);
+    for (int r = 0; r < m_; ++r) cb[r] = cost_[head_[r]];
+    y_ = binv_.transpose() * cb;
+    d_.assign(n_ + m_, 0.0);
+    for (int j = 0; j < n_ + m_; ++j)
+      if (status_[j] != VarStatus::kBasic) d_[j] = cost_[j] - column_dot(y_, j);
+  }
+
+  // Boxed nonbasic variables whose reduced cost has the wrong sign move to their other bound
+  // (a bound flip keeps the basis dual feasible at no pivot).
+  bool fix_dual_infeasibilities() {
+    for (int j = 0; j < n_ + m_; ++j) {
+      if (status_[j] == VarStatus::kBasic) continue;
+      if (status_[j] == VarStatus::kAtLower && d_[j] < -s_.dual_feasibility_tolerance) {
+        if (!std::isfinite(hi_[j])) return false;
+        status_[j] = VarStatus::kAtUpper;
+      } else if (status_[j] == VarStatus::kAtUpper && d_[j] > s_.dual_feasibility_tolerance) {
+        if (!std::isfinite(lo_[j])) return false;
+        status_[j] = VarStatus::kAtLower;
+      }
+    }
+    return true;
+  }
+
+  void compute_primal() {
+    Eigen::VectorXd r = Eigen::VectorXd::Zero(m_);
+    for (int j = 0; j < n_ + m_; ++j) {
+      if (status_[j] == VarStatus::kBasic) continue;
+      const double v = value(j);
+      if (v == 0.0) continue;
+      if (j < n_)
+        r -= p_.a.col(j) * v;
+      else
+        r[j - n_] += v;
+    }
+    xb_ = binv_ * r;
+  }
+
+  void finish(LpResult* res) {
+    compute_primal();
+    res->x.resize(n_);
+    for (int j = 0; j < n_; ++j) res->x[j] = status_[j] == VarStatus::kBasic ? 0.0 : value(j);
+    for (int r = 0; r < m_; ++r)
+      if (head_[r] < n_) res->x[head_[r]] = xb_[r];
+    res->objective = p_.cost.dot(res->x);
+    res->row_dual = y_;
+    res->basis = status_;
+  }
+
+  const LpProblem& p_;
+  const LpSettings& s_;
+  int m_ = 0, n_ = 0;
+  std::vector<double> lo_, hi_;
+  Eigen::VectorXd cost_;
+  Basis status_;
+  std::vector<int> head_;
+  Eigen::MatrixXd binv_;
+  Eigen::VectorXd y_, xb_;
+  std::vector<double> d_, alpha_;
+};
+
+}  // namespace
+
+LpResult solve_lp(const LpProblem& problem, const Basis* warm_start, const LpSettings& settings) {
+  Solver solver(problem, settings);
+  return solver.run(warm_start);
+}
+
+}  // namespace formbench::milp

@@ -1,0 +1,301 @@
+#include "exact.h"
+
+#include <cmath>
+
+#include <gmpxx.h>
+
+#include "formbench/milp/formation.h"
+
+namespace formbench::milp::detail {
+namespace {
+
+using Q = mpq_class;
+
+double round_down(const Q& q) {
+  double d = q.get_d();
+  if (Q(d) > q) d = std::nextafter(d, -HUGE_VAL);
+  return d;
+}
+
+Q abs_q(const Q& q) { return q < 0 ? Q(-q) : q; }
+
+// Exact point in polygon with holes, boundary included.
+bool on_segment(const Q& px, const Q& py, Vec2 a, Vec2 b) {
+  const Q ax(a.x), ay(a.y), bx(b.x), by(b.y);
+  if ((bx - ax) * (py - ay) - (by - ay) * (px - ax) != 0) return false;
+  return px >= std::min(ax, bx) && px <= std::max(ax, bx) && py >= std::min(ay, by) &&
+         py <= std::max(ay, by);
+}
+// 1 inside, 0 on the boundary, -1 outside.
+int ring_side(const Ring& ring, const Q& px, const Q& py) {
+  bool in = false;
+  const size_t k = ring.size();
+  for (size_t e = 0; e < k; ++e) {
+    const Vec2 a = ring[e], b = ring[(e + 1) % k];
+    if (on_segment(px, py, a, b)) return 0;
+    const Q ay(a.y), by(b.y);
+    if ((ay > py) != (by > py)) {
+      const Q xint = Q(a.x) + (py - ay) * (Q(b.x) - Q(a.x)) / (by - ay);
+      if (px < xint) in = !in;
+    }
+  }
+  return in ? 1 : -1;
+}
+bool footprint_contains(const Footprint& f, const Q& px, const Q& py) {
+  const int outer = ring_side(f.outer(), px, py);
+  if (outer < 0) return false;
+  if (outer == 0) return true;
+  for (const Ring& h : f.holes())
+    if (ring_side(h, px, py) > 0) return false;
+  return true;
+}
+
+std::string exact_violation(const Instance& inst, const std::vector<Q>& xs,
+                            const std::vector<Q>& ys) {
+  const size_t n = inst.robots.size();
+  if (xs.size() != n || ys.size() != n) return "wrong number of targets";
+  Q sx = 0, sy = 0;
+  for (size_t i = 0; i < n; ++i) {
+    sx += xs[i];
+    sy += ys[i];
+    if (!footprint_contains(inst.footprint, xs[i], ys[i]))
+      return "target " + std::to_string(i) + " lies outside the footprint";
+  }
+  if (sx != Q(inst.com.x) * static_cast<long>(n) || sy != Q(inst.com.y) * static_cast<long>(n))
+    return "the targets' centroid is not the CoM";
+  const Q s(inst.spacing);
+  for (size_t i = 0; i < n; ++i)
+    for (size_t j = i + 1; j < n; ++j)
+      if (abs_q(xs[i] - xs[j]) < s && abs_q(ys[i] - ys[j]) < s)
+        return "targets " + std::to_string(i) + " and " + std::to_string(j) +
+               " are closer than the spacing";
+  return "";
+}
+
+}  // namespace
+
+double safe_bound(const Model& m, const std::vector<Decision>& decisions,
+                  const Eigen::VectorXd& row_dual) {
+  const LpData<Q> lp = build_lp<Q>(m, decisions);
+  if (lp.empty) return HUGE_VAL;
+  const size_t rows = lp.rows.size();
+  if (static_cast<size_t>(row_dual.size()) != rows) return -HUGE_VAL;
+  std::vector<Q> d(lp.cols, Q(1));
+  Q total = lp.offset;
+  for (size_t r = 0; r < rows; ++r) {
+    double y = row_dual[static_cast<Eigen::Index>(r)];
+    if (!std::isfinite(y)) return -HUGE_VAL;
+    if (y > 0 && lp.row_lo_inf[r]) y = 0;
+    if (y < 0 && lp.row_hi_inf[r]) y = 0;
+    if (y == 0) continue;
+    const Q yq(y);
+    for (const auto& [c, v] : lp.rows[r]) d[c] -= yq * v;
+    total += yq * (y > 0 ? lp.row_lo[r] : lp.row_hi[r]);
+  }
+  for (int j = 0; j < lp.cols; ++j) total += d[j] * (d[j] > 0 ? lp.col_lo[j] : lp.col_hi[j]);
+  return round_down(total);
+}
+
+double safe_infeasibility(const Model& m, const std::vector<Decision>& decisions,
+                          const Eigen::VectorXd& ray) {
+  const LpData<Q> lp = build_lp<Q>(m, decisions);
+  if (lp.empty) return HUGE_VAL;
+  const size_t rows = lp.rows.size();
+  if (static_cast<size_t>(ray.size()) != rows) return -HUGE_VAL;
+  // For either sign of the ray: 0 = y^T (A x - s) must be impossible over the boxes.
+  for (int sign : {1, -1}) {
+    // Show min over boxes of g^T x - y^T s > 0, with y clamped so that -y^T s is bounded below.
+    std::vector<Q> g(lp.cols, Q(0));
+    Q total = 0;
+    for (size_t r = 0; r < rows; ++r) {
+      double y = sign * ray[static_cast<Eigen::Index>(r)];
+      if (!std::isfinite(y)) return -HUGE_VAL;
+      // -y s >= ... needs s bounded above when y > 0 and below when y < 0.
+      if (y > 0 && lp.row_hi_inf[r]) y = 0;
+      if (y < 0 && lp.row_lo_inf[r]) y = 0;
+      if (y == 0) continue;
+      const Q yq(y);
+      for (const auto& [c, v] : lp.rows[r]) g[c] += yq * v;
+      total -= yq * (y > 0 ? lp.row_hi[r] : lp.row_lo[r]);
+    }
+    for (int j = 0; j < lp.cols; ++j) total += g[j] * (g[j] > 0 ? lp.col_lo[j] : lp.col_hi[j]);
+    if (total > 0) return HUGE_VAL;
+  }
+  return -HUGE_VAL;
+}
+
+namespace {
+
+// Solves the basis exactly: nonbasic variables at their bounds, basic columns from the rows
+// whose logical is nonbasic (a square system), by Gaussian elimination over the rationals.
+bool exact_basic_solution(const LpData<Q>& lp, const Basis& basis, std::vector<Q>* x) {
+  const int n = lp.cols, m = static_cast<int>(lp.rows.size());
+  x->assign(n, Q(0));
+  std::vector<int> basic_cols, tight_rows;
+  std::vector<int> pos(n, -1);
+  for (int j = 0; j < n; ++j) {
+    if (basis[j] == VarStatus::kBasic) {
+      pos[j] = static_cast<int>(basic_cols.size());
+      basic_cols.push_back(j);
+    } else {
+      (*x)[j] = basis[j] == VarStatus::kAtUpper ? lp.col_hi[j] : lp.col_lo[j];
+    }
+  }
+  for (int r = 0; r < m; ++r)
+    if (basis[n + r] != VarStatus::kBasic) tight_rows.push_back(r);
+  const int k = static_cast<int>(basic_cols.size());
+  if (static_cast<int>(tight_rows.size()) != k) return false;
+  std::vector<std::vector<Q>> a(k, std::vector<Q>(k + 1, Q(0)));
+  for (int t = 0; t < k; ++t) {
+    const int r = tight_rows[t];
+    const bool upper = basis[n + r] == VarStatus::kAtUpper;
+    if (upper ? lp.row_hi_inf[r] : lp.row_lo_inf[r]) return false;
+    Q rhs = upper ? lp.row_hi[r] : lp.row_lo[r];
+    for (const auto& [c, v] : lp.rows[r]) {
+      if (pos[c] >= 0)
+        a[t][pos[c]] += v;
+      else
+        rhs -= v * (*x)[c];
+    }
+    a[t][k] = rhs;
+  }
+  for (int c = 0; c < k; ++c) {
+    int p = -1;
+    for (int r = c; r < k; ++r)
+      if (a[r][c] != 0) {
+        p = r;
+        break;
+      }
+    if (p < 0) return false;
+    std::swap(a[p], a[c]);
+    for (int r = 0; r < k; ++r) {
+      if (r == c || a[r][c] == 0) continue;
+      const Q f = a[r][c] / a[c][c];
+      for (int cc = c; cc <= k; ++cc) a[r][cc] -= f * a[c][cc];
+    }
+  }
+  for (int c = 0; c < k; ++c) (*x)[basic_cols[c]] = a[c][k] / a[c][c];
+  return true;
+}
+
+}  // namespace
+
+ExactSolution certify_incumbent(const Model& m, const Instance& inst,
+                                const std::vector<Decision>& decisions, const Basis& basis,
+                                int rows, const Eigen::VectorXd& x, double tol,
+                                const LpSettings& lps) {
+  ExactSolution out;
+  (void)tol;
+  std::vector<Vec2> q(m.n);
+  for (int i = 0; i < m.n; ++i)
+    q[i] = {m.anchor[i].x + x[col_a(i, 0)] - x[col_b(i, 0)],
+            m.anchor[i].y + x[col_a(i, 1)] - x[col_b(i, 1)]};
+  // Complete the decisions near active constraints.
+  const double near = 1e-7;
+  std::vector<Decision> dec = decisions;
+  std::vector<char> region_fixed(m.n, 0), pair_fixed(m.n * m.n, 0);
+  for (const Decision& d : dec) {
+    if (d.kind == Decision::kRegion)
+      region_fixed[d.i] = 1;
+    else
+      pair_fixed[d.i * m.n + d.j] = 1;
+  }
+  for (int i = 0; i < m.n; ++i) {
+    if (region_fixed[i]) continue;
+    // The region in which q_i is deepest: slack of its tightest side.
+    int best = -1;
+    double best_slack = -HUGE_VAL;
+    for (int k = 0; k < static_cast<int>(m.regions.size()); ++k) {
+      const Region& r = m.regions[k];
+      double slack = std::min({q[i].x - r.box.min.x, r.box.max.x - q[i].x, q[i].y - r.box.min.y,
+                               r.box.max.y - q[i].y});
+      for (size_t e = 0; e < r.ring.size(); ++e) {
+        const Vec2 a = r.ring[e], b = r.ring[(e + 1) % r.ring.size()];
+        slack = std::min(slack, cross(b - a, q[i] - a) / norm(b - a));
+      }
+      if (slack > best_slack) {
+        best_slack = slack;
+        best = k;
+      }
+    }
+    if (best >= 0 && best_slack < near) dec.push_back({Decision::kRegion, i, -1, best});
+  }
+  for (int i = 0; i < m.n; ++i)
+    for (int j = i + 1; j < m.n; ++j) {
+      if (pair_fixed[i * m.n + j]) continue;
+      const double w[4] = {q[i].x - q[j].x, q[j].x - q[i].x, q[i].y - q[j].y, q[j].y - q[i].y};
+      const int k = static_cast<int>(std::max_element(w, w + 4) - w);
+      if (w[k] - m.spacing < near) dec.push_back({Decision::kSpacing, i, j, k});
+    }
+  for (double margin : {0.0, 1e-10}) {
+    const LpData<double> dd = build_lp<double>(m, dec, margin);
+    if (dd.empty) continue;
+    LpProblem p;
+    const int nr = static_cast<int>(dd.rows.size());
+    p.a = Eigen::MatrixXd::Zero(nr, dd.cols);
+    for (int r = 0; r < nr; ++r)
+      for (const auto& [c, v] : dd.rows[r]) p.a(r, c) += v;
+    p.cost = Eigen::VectorXd::Ones(dd.cols);
+    p.col_lower = Eigen::Map<const Eigen::VectorXd>(dd.col_lo.data(), dd.cols);
+    p.col_upper = Eigen::Map<const Eigen::VectorXd>(dd.col_hi.data(), dd.cols);
+    p.row_lower.resize(nr);
+    p.row_upper.resize(nr);
+    for (int r = 0; r < nr; ++r) {
+      p.row_lower[r] = dd.row_lo_inf[r] ? -HUGE_VAL : dd.row_lo[r];
+      p.row_upper[r] = dd.row_hi_inf[r] ? HUGE_VAL : dd.row_hi[r];
+    }
+    const Basis warm = extend_basis(basis, dd.cols, rows, nr);
+    const LpResult lr = solve_lp(p, &warm, lps);
+    out.lp_iterations += lr.iterations;
+    if (lr.status != LpStatus::kOptimal) continue;
+    const LpData<Q> lq = build_lp<Q>(m, dec, Q(margin));
+    std::vector<Q> xq;
+    if (!exact_basic_solution(lq, lr.basis, &xq)) continue;
+    std::vector<Q> xs(m.n), ys(m.n);
+    for (int i = 0; i < m.n; ++i) {
+      xs[i] = Q(m.anchor[i].x) + xq[col_a(i, 0)] - xq[col_b(i, 0)];
+      ys[i] = Q(m.anchor[i].y) + xq[col_a(i, 1)] - xq[col_b(i, 1)];
+    }
+    if (!exact_violation(inst, xs, ys).empty()) continue;
+    out.feasible = true;
+    Q obj = 0;
+    for (int i = 0; i < m.n; ++i) {
+      obj += abs_q(Q(inst.robots[i].x) - xs[i]) + abs_q(Q(inst.robots[i].y) - ys[i]);
+      out.targets.push_back({xs[i].get_d(), ys[i].get_d()});
+      xs[i].canonicalize();
+      ys[i].canonicalize();
+      out.exact_targets.push_back({xs[i].get_str(), ys[i].get_str()});
+    }
+    out.objective = obj.get_d();
+    return out;
+  }
+  return out;
+}
+
+}  // namespace formbench::milp::detail
+
+namespace formbench::milp {
+
+std::string exact_feasibility_violation(
+    const Instance& instance, const std::vector<std::pair<std::string, std::string>>& targets) {
+  auto parse = [](const std::string& s, mpq_class* q) {
+    try {
+      if (s.find('/') != std::string::npos || s.find_first_of(".eE") == std::string::npos) {
+        *q = mpq_class(s);
+        q->canonicalize();
+      } else {
+        *q = mpq_class(std::stod(s));
+      }
+      return true;
+    } catch (const std::exception&) {
+      return false;
+    }
+  };
+  std::vector<mpq_class> xs(targets.size()), ys(targets.size());
+  for (size_t i = 0; i < targets.size(); ++i)
+    if (!parse(targets[i].first, &xs[i]) || !parse(targets[i].second, &ys[i]))
+      return "target " + std::to_string(i) + " is not a number";
+  return detail::exact_violation(instance, xs, ys);
+}
+
+}  // namespace formbench::milp

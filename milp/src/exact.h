@@ -1,0 +1,47 @@
+// Exact (GMP rational) parts of the certification: safe bounds of leaves from LP duals
+// (Neumaier-Shcherbina), exact infeasibility from Farkas rays, and the exact re-solve of the
+// incumbent's basis that yields rational targets.
+#pragma once
+
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "formbench/lib/instance.h"
+#include "formbench/milp/dual_simplex.h"
+#include "model.h"
+
+namespace formbench::milp::detail {
+
+// A lower bound, valid in exact arithmetic, on the node LP of decisions: for any y,
+// c^T x = (c - A^T y)^T x + y^T (A x) >= sum_j min over [l_j,u_j] of d_j x_j + sum_r min over
+// the row range of y_r s_r, evaluated in rationals with y's entries clamped to the sign the
+// row's finite side allows (Neumaier & Shcherbina 2004). Rounded down to a double.
+double safe_bound(const Model& m, const std::vector<Decision>& decisions,
+                  const Eigen::VectorXd& row_dual);
+
+// +infinity when the node LP is proven infeasible exactly (an empty box, or the Farkas ray
+// shows that y^T(Ax) cannot take the value y^T s requires), -infinity otherwise.
+double safe_infeasibility(const Model& m, const std::vector<Decision>& decisions,
+                          const Eigen::VectorXd& ray);
+
+struct ExactSolution {
+  bool feasible = false;
+  std::vector<Vec2> targets;
+  std::vector<std::pair<std::string, std::string>> exact_targets;
+  double objective = 0;  // exact objective rounded to nearest
+  long lp_iterations = 0;
+};
+
+// Rational targets for the incumbent leaf: decisions are completed for every robot and pair
+// that is within 1e-7 of a constraint, the completed LP is re-solved (warm) in doubles, its
+// basis is solved exactly, and the rational point is checked with the independent exact
+// checker; when that fails, the decisions are tightened by a 1e-10 margin and it is redone.
+ExactSolution certify_incumbent(const Model& m, const Instance& inst,
+                                const std::vector<Decision>& decisions, const Basis& basis,
+                                int rows, const Eigen::VectorXd& x, double tol,
+                                const LpSettings& lp);
+
+}  // namespace formbench::milp::detail

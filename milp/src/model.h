@@ -1,0 +1,170 @@
+// The MILP of formation.h as data shared by the branch-and-bound, the exact certification and
+// the big-M export: regions, decisions, and the node LP built over any scalar (double or GMP
+// rational), so the exact LP is the same LP, not an approximation of it.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <utility>
+#include <vector>
+
+#include "formbench/lib/instance.h"
+
+namespace formbench::milp::detail {
+
+// One disjunct of "q_i in F": an axis-aligned box plus, for a convex piece, its ring (edges
+// that are not axis-aligned become rows; axis-aligned ones coincide with box sides).
+struct Region {
+  Box box;
+  Ring ring;  // empty for a rectangle of a rectangle union
+};
+
+struct Model {
+  int n = 0;
+  double spacing = 0;
+  Vec2 com;
+  std::vector<Vec2> start;
+  Box bbox;
+  std::vector<Region> regions;
+  // The offset m of X = m + a - b: the start clamped into the bounding box (fixed per model).
+  std::vector<Vec2> anchor;
+};
+
+Model make_model(const Instance& inst);
+
+// A branching decision: robot i in region k, or pair (i, j) apart along direction k
+// (0: X_i - X_j >= s, 1: X_j - X_i >= s, 2: Y_i - Y_j >= s, 3: Y_j - Y_i >= s).
+struct Decision {
+  enum Kind : int { kRegion, kSpacing } kind;
+  int i, j, k;
+};
+
+// Column layout: robot i, coordinate c (0 x, 1 y): a at 4i+2c, b at 4i+2c+1, X = m + a - b.
+inline int col_a(int i, int c) { return 4 * i + 2 * c; }
+inline int col_b(int i, int c) { return 4 * i + 2 * c + 1; }
+
+template <class T>
+struct LpData {
+  int cols = 0;
+  std::vector<T> col_lo, col_hi;
+  std::vector<std::vector<std::pair<int, T>>> rows;  // sparse rows
+  std::vector<T> row_lo, row_hi;
+  std::vector<bool> row_lo_inf, row_hi_inf;
+  T offset = 0;        // objective constant sum |p - m|
+  bool empty = false;  // some X interval is empty: the node is infeasible by its bounds
+};
+
+// Slanted edges of a convex counter-clockwise ring as rows  nx X + ny Y >= h.
+template <class T>
+void add_ring_rows(const Ring& ring, int i, const Model& m, T margin, LpData<T>* lp) {
+  const size_t k = ring.size();
+  for (size_t e = 0; e < k; ++e) {
+    const Vec2 p = ring[e], q = ring[(e + 1) % k];
+    if (p.x == q.x || p.y == q.y) continue;
+    // Inside is to the left: -(qy-py) X + (qx-px) Y >= -(qy-py) px + (qx-px) py.
+    const T nx = -(T(q.y) - T(p.y)), ny = T(q.x) - T(p.x);
+    const T h = nx * T(p.x) + ny * T(p.y);
+    const T norm1 = T(nx < 0 ? T(-nx) : nx) + T(ny < 0 ? T(-ny) : ny);
+    std::vector<std::pair<int, T>> row = {{col_a(i, 0), nx},
+                                          {col_b(i, 0), -nx},
+                                          {col_a(i, 1), ny},
+                                          {col_b(i, 1), -ny}};
+    lp->rows.push_back(std::move(row));
+    lp->row_lo.push_back(h + margin * norm1 - nx * T(m.anchor[i].x) - ny * T(m.anchor[i].y));
+    lp->row_hi.push_back(T(0));
+    lp->row_lo_inf.push_back(false);
+    lp->row_hi_inf.push_back(true);
+  }
+}
+
+// The LP of a node: the relaxation (bounding box, centroid rows) plus the node's
+// decisions, in order, so a parent's rows are a prefix of its children's. margin tightens every
+// decision (boxes shrink, spacing grows) for the exact repair; 0 otherwise.
+template <class T>
+LpData<T> build_lp(const Model& m, const std::vector<Decision>& decisions, T margin = T(0)) {
+  LpData<T> lp;
+  lp.cols = 4 * m.n;
+  // X intervals per robot and coordinate.
+  std::vector<T> lo(2 * m.n), hi(2 * m.n);
+  for (int i = 0; i < m.n; ++i) {
+    lo[2 * i] = T(m.bbox.min.x);
+    hi[2 * i] = T(m.bbox.max.x);
+    lo[2 * i + 1] = T(m.bbox.min.y);
+    hi[2 * i + 1] = T(m.bbox.max.y);
+  }
+  for (const Decision& d : decisions) {
+    if (d.kind != Decision::kRegion) continue;
+    const Box& b = m.regions[d.k].box;
+    lo[2 * d.i] = std::max<T>(lo[2 * d.i], T(b.min.x) + margin);
+    hi[2 * d.i] = std::min<T>(hi[2 * d.i], T(b.max.x) - margin);
+    lo[2 * d.i + 1] = std::max<T>(lo[2 * d.i + 1], T(b.min.y) + margin);
+    hi[2 * d.i + 1] = std::min<T>(hi[2 * d.i + 1], T(b.max.y) - margin);
+  }
+  lp.col_lo.resize(lp.cols);
+  lp.col_hi.resize(lp.cols);
+  for (int i = 0; i < m.n; ++i) {
+    const double pc[2] = {m.start[i].x, m.start[i].y};
+    const double mc[2] = {m.anchor[i].x, m.anchor[i].y};
+    for (int c = 0; c < 2; ++c) {
+      const T l = lo[2 * i + c], u = hi[2 * i + c], mm = T(mc[c]);
+      const T dev = T(pc[c]) - mm;
+      lp.offset += dev < 0 ? T(-dev) : T(dev);
+      if (l > u) {
+        lp.empty = true;
+        lp.col_lo[col_a(i, c)] = lp.col_hi[col_a(i, c)] = T(0);
+        lp.col_lo[col_b(i, c)] = lp.col_hi[col_b(i, c)] = T(0);
+      } else if (mm < l) {
+        lp.col_lo[col_a(i, c)] = l - mm;
+        lp.col_hi[col_a(i, c)] = u - mm;
+        lp.col_lo[col_b(i, c)] = lp.col_hi[col_b(i, c)] = T(0);
+      } else if (mm > u) {
+        lp.col_lo[col_a(i, c)] = lp.col_hi[col_a(i, c)] = T(0);
+        lp.col_lo[col_b(i, c)] = mm - u;
+        lp.col_hi[col_b(i, c)] = mm - l;
+      } else {
+        lp.col_lo[col_a(i, c)] = T(0);
+        lp.col_hi[col_a(i, c)] = u - mm;
+        lp.col_lo[col_b(i, c)] = T(0);
+        lp.col_hi[col_b(i, c)] = mm - l;
+      }
+    }
+  }
+  // Centroid rows: sum_i (a - b) = N c - sum_i m.
+  for (int c = 0; c < 2; ++c) {
+    std::vector<std::pair<int, T>> row;
+    T rhs = T(m.n) * T(c == 0 ? m.com.x : m.com.y);
+    for (int i = 0; i < m.n; ++i) {
+      row.push_back({col_a(i, c), T(1)});
+      row.push_back({col_b(i, c), T(-1)});
+      rhs -= T(c == 0 ? m.anchor[i].x : m.anchor[i].y);
+    }
+    lp.rows.push_back(std::move(row));
+    lp.row_lo.push_back(rhs);
+    lp.row_hi.push_back(rhs);
+    lp.row_lo_inf.push_back(false);
+    lp.row_hi_inf.push_back(false);
+  }
+  for (const Decision& d : decisions) {
+    if (d.kind == Decision::kRegion) {
+      if (!m.regions[d.k].ring.empty()) add_ring_rows(m.regions[d.k].ring, d.i, m, margin, &lp);
+      continue;
+    }
+    // Spacing: sign * (W_i - W_j) >= s with W the chosen coordinate.
+    const int c = d.k / 2;
+    const T sign = (d.k % 2 == 0) ? T(1) : T(-1);
+    const T mi = T(c == 0 ? m.anchor[d.i].x : m.anchor[d.i].y);
+    const T mj = T(c == 0 ? m.anchor[d.j].x : m.anchor[d.j].y);
+    std::vector<std::pair<int, T>> row = {{col_a(d.i, c), sign},
+                                          {col_b(d.i, c), -sign},
+                                          {col_a(d.j, c), -sign},
+                                          {col_b(d.j, c), sign}};
+    lp.rows.push_back(std::move(row));
+    lp.row_lo.push_back(T(m.spacing) + margin - sign * (mi - mj));
+    lp.row_hi.push_back(T(0));
+    lp.row_lo_inf.push_back(false);
+    lp.row_hi_inf.push_back(true);
+  }
+  return lp;
+}
+
+}  // namespace formbench::milp::detail
