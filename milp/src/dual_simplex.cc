@@ -48,6 +48,7 @@ class Solver {
       }
     }
     int since_refactor = 0;
+    stuck_.assign(n_ + m_, 0);
     for (int iter = 0;; ++iter) {
       res.iterations = iter;
       if (since_refactor >= s_.refactor_interval) {
@@ -85,6 +86,21 @@ class Solver {
           sigma = sg;
         }
       }
+      // Clean-up: a fixed variable (an equality row's logical) left basic at a value within
+      // tolerance of its bound is pivoted out, so that the final basis enforces every equality
+      // when it is solved exactly. Each such pivot lowers the number of basic fixed variables.
+      bool cleanup = false;
+      if (leave < 0) {
+        for (int r = 0; r < m_; ++r) {
+          const int v = head_[r];
+          if (lo_[v] == hi_[v] && !stuck_[v]) {
+            leave = r;
+            sigma = xb_[r] < lo_[v] ? 1 : -1;
+            cleanup = true;
+            break;
+          }
+        }
+      }
       if (leave < 0) {
         finish(&res);
         res.status = LpStatus::kOptimal;
@@ -112,6 +128,10 @@ class Solver {
           dj = -d_[j];
         }
         theta_max = std::min(theta_max, (dj + s_.dual_feasibility_tolerance) / std::fabs(a));
+      }
+      if (theta_max == HUGE_VAL && cleanup) {
+        stuck_[head_[leave]] = 1;
+        continue;
       }
       if (theta_max == HUGE_VAL) {
         // Dual unbounded: the row is a Farkas certificate of primal infeasibility.
@@ -277,6 +297,7 @@ class Solver {
   Eigen::MatrixXd binv_;
   Eigen::VectorXd y_, xb_;
   std::vector<double> d_, alpha_;
+  std::vector<char> stuck_;  // fixed basic variables no pivot can remove
 };
 
 }  // namespace

@@ -227,7 +227,11 @@ ExactSolution certify_incumbent(const Model& m, const Instance& inst,
       const int k = static_cast<int>(std::max_element(w, w + 4) - w);
       if (w[k] - m.spacing < near) dec.push_back({Decision::kSpacing, i, j, k});
     }
-  for (double margin : {0.0, 1e-10}) {
+  // The repair margin must exceed the LP's primal tolerance, or the LP may "satisfy" the
+  // tightened constraint by violating it within tolerance.
+  LpSettings tight = lps;
+  tight.primal_feasibility_tolerance = 1e-13;
+  for (double margin : {0.0, 1e-11}) {
     const LpData<double> dd = build_lp<double>(m, dec, margin);
     if (dd.empty) continue;
     LpProblem p;
@@ -245,7 +249,7 @@ ExactSolution certify_incumbent(const Model& m, const Instance& inst,
       p.row_upper[r] = dd.row_hi_inf[r] ? HUGE_VAL : dd.row_hi[r];
     }
     const Basis warm = extend_basis(basis, dd.cols, rows, nr);
-    const LpResult lr = solve_lp(p, &warm, lps);
+    const LpResult lr = solve_lp(p, &warm, tight);
     out.lp_iterations += lr.iterations;
     if (lr.status != LpStatus::kOptimal) continue;
     const LpData<Q> lq = build_lp<Q>(m, dec, Q(margin));

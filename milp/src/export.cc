@@ -15,7 +15,10 @@ namespace {
 std::string num(double v) {
   char buf[40];
   std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
+  std::string s = buf;
+  // CoinMpsIO takes short all-integer lines for fixed-format MPS; a decimal point avoids that.
+  if (s.find_first_of(".eEn") == std::string::npos) s += ".0";
+  return s;
 }
 
 struct BigM {
@@ -169,7 +172,7 @@ std::string milp_as_mps(const Instance& instance) {
   bool in_int = false;
   for (size_t v = 0; v < b.vars.size(); ++v) {
     if (b.vars[v].binary != in_int) {
-      o << " MARKER MARKER " << (b.vars[v].binary ? "'INTORG'" : "'INTEND'") << "\n";
+      o << " MARKER 'MARKER' " << (b.vars[v].binary ? "'INTORG'" : "'INTEND'") << "\n";
       in_int = b.vars[v].binary;
     }
     const std::string& name = b.vars[v].name;
@@ -177,7 +180,7 @@ std::string milp_as_mps(const Instance& instance) {
     for (const auto& [r, c] : cols[v]) o << " " << name << " " << b.rows[r].name << " " << num(c) << "\n";
     if (cols[v].empty() && b.vars[v].cost == 0) o << " " << name << " obj 0\n";
   }
-  if (in_int) o << " MARKER MARKER 'INTEND'\n";
+  if (in_int) o << " MARKER 'MARKER' 'INTEND'\n";
   o << "RHS\n";
   for (const BigM::Row& r : b.rows)
     if (r.rhs != 0) o << " RHS " << r.name << " " << num(r.rhs) << "\n";

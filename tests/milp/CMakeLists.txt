@@ -1,1 +1,7 @@
-# Tests of formbench::milp are added here.
+# Tests of formbench::milp. CBC (coinor-cbc) is run for real by formation_cbc_test; CGAL's exact
+# LP solver is the independent oracle of brute_force_test.
+formbench_add_test(milp_dual_simplex_test dual_simplex_test.cc LIBS formbench::milp)
+formbench_add_test(milp_formation_test formation_test.cc LIBS formbench::milp)
+formbench_add_test(milp_formation_cbc_test formation_cbc_test.cc LIBS formbench::milp)
+formbench_add_test(milp_brute_force_test brute_force_test.cc LIBS formbench::milp CGAL::CGAL)
+formbench_add_test(milp_cli_test cli_test.cc LIBS formbench::milp)

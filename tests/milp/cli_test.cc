@@ -1,0 +1,99 @@
+// `formbench optimal` end to end: the JSON keys of SPEC §7, infeasible as a status (exit 0),
+// malformed input and bad options as exit 2 with a message, and the exported LP and MPS files
+// solved by the real CBC to the same objective.
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <fstream>
+
+#include "formbench/milp/instances.h"
+#include "tests/test_util.h"
+
+namespace formbench {
+namespace {
+
+using testing::run_formbench;
+using testing::temp_dir;
+using testing::write_text;
+
+double cbc_objective(const std::string& file) {
+  const std::string sol = file + ".sol";
+  const std::string cmd = "cbc '" + file + "' -ratioGap 0 -allowableGap 1e-9 -solve -solu '" + sol +
+                          "' > /dev/null 2>&1";
+  if (std::system(cmd.c_str()) != 0) return NAN;
+  std::ifstream in(sol);
+  std::string line;
+  std::getline(in, line);
+  const size_t pos = line.find("objective value");
+  return pos == std::string::npos ? NAN : std::atof(line.c_str() + pos + 15);
+}
+
+TEST(OptimalCli, JsonHasTheSpecKeysAndExportsAgreeWithCbc) {
+  const std::string dir = temp_dir();
+  const Instance inst = milp::benchmark_instance(milp::InstanceShape::kRectangles, 5, 42);
+  write_text(dir + "/i.json", instance_to_json(inst).dump());
+  const auto r = run_formbench("optimal --instance '" + dir + "/i.json' --format json --export-lp '" +
+                               dir + "/m.lp' --export-mps '" + dir + "/m.mps'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  for (const char* k : {"status", "objective", "bound", "targets", "nodes", "time_s", "certified",
+                        "gap", "lp_iterations", "exact_targets"})
+    EXPECT_TRUE(j.contains(k)) << k;
+  EXPECT_EQ(j["status"], "optimal");
+  EXPECT_EQ(j["certified"], true);
+  EXPECT_EQ(j["targets"].size(), 5u);
+  EXPECT_NEAR(j["s_load"].get<double>(), 2.0, 1e-6);
+  const double obj = j["objective"].get<double>();
+  EXPECT_NEAR(cbc_objective(dir + "/m.lp"), obj, 1e-6);
+  EXPECT_NEAR(cbc_objective(dir + "/m.mps"), obj, 1e-6);
+}
+
+TEST(OptimalCli, InfeasibleIsAStatusNotAnError) {
+  const std::string dir = temp_dir();
+  write_text(dir + "/inf.json",
+             R"({"footprint": {"rectangles": [[0,0,0.4,0.4]]}, "robots": [[0.1,0.1],[0.3,0.3]],
+                 "spacing": 0.5})");
+  const auto r = run_formbench("optimal --instance '" + dir + "/inf.json' --format json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["status"], "infeasible");
+  EXPECT_TRUE(j["objective"].is_null());
+  EXPECT_TRUE(j["targets"].empty());
+  EXPECT_EQ(j["certified"], true);
+}
+
+TEST(OptimalCli, BadInputExitsTwoWithAOneLineMessage) {
+  const std::string dir = temp_dir();
+  write_text(dir + "/bad.json", R"({"footprint": {"rectangles": [[0,0,1]]}, "robots": [[0.5,0.5]]})");
+  auto r = run_formbench("optimal --instance '" + dir + "/bad.json' --format json");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(r.out.empty());
+  EXPECT_NE(r.err.find("bad.json"), std::string::npos) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1);
+  r = run_formbench("optimal --instance '" + dir + "/missing.json'");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("missing.json"), std::string::npos);
+  write_text(dir + "/ok.json", R"({"footprint": {"rectangles": [[0,0,1,1]]}, "robots": [[0.5,0.5]]})");
+  r = run_formbench("optimal --instance '" + dir + "/ok.json' --time-limit -1");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("time-limit"), std::string::npos) << r.err;
+  r = run_formbench("optimal --instance '" + dir + "/ok.json' --export-lp /nonexistent/dir/m.lp");
+  EXPECT_EQ(r.exit_code, 2);
+}
+
+TEST(OptimalCli, TextFormatAndBenchCommandRun) {
+  const std::string dir = temp_dir();
+  write_text(dir + "/ok.json", R"({"footprint": {"rectangles": [[0,0,1,1]]}, "robots": [[0.5,0.5],[0.9,0.9]]})");
+  auto r = run_formbench("optimal --instance '" + dir + "/ok.json'");
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_NE(r.out.find("status optimal"), std::string::npos);
+  r = run_formbench("bench-milp --n 3 --instances 2 --shapes rect --format json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["rows"].size(), 1u);
+  EXPECT_EQ(j["rows"][0]["disagree"], 0);
+  EXPECT_EQ(j["rows"][0]["certified"], 2);
+}
+
+}  // namespace
+}  // namespace formbench

@@ -1,0 +1,162 @@
+// The dual simplex against an independent optimality certificate (primal feasibility, dual
+// feasibility and complementary slackness checked here from x and y alone), Farkas rays of
+// infeasible LPs checked by interval reasoning, and warm starts against cold solves.
+#include <gtest/gtest.h>
+
+#include "formbench/lib/random.h"
+#include "formbench/milp/dual_simplex.h"
+
+namespace formbench::milp {
+namespace {
+
+// Random LP with boxed columns and rows of every kind around a random point (so feasible).
+LpProblem random_lp(Rng& rng, int rows, int cols) {
+  LpProblem p;
+  p.a = Eigen::MatrixXd::Zero(rows, cols);
+  p.cost.resize(cols);
+  p.col_lower.resize(cols);
+  p.col_upper.resize(cols);
+  Eigen::VectorXd x0(cols);
+  for (int j = 0; j < cols; ++j) {
+    p.col_lower[j] = rng.uniform(-1, 0);
+    p.col_upper[j] = p.col_lower[j] + rng.uniform(0.1, 2);
+    p.cost[j] = rng.uniform(-1, 1);
+    x0[j] = rng.uniform(p.col_lower[j], p.col_upper[j]);
+    if (rng.uniform() < 0.2) p.col_upper[j] = p.col_lower[j];  // some fixed columns
+    if (p.col_upper[j] == p.col_lower[j]) x0[j] = p.col_lower[j];
+  }
+  p.row_lower.resize(rows);
+  p.row_upper.resize(rows);
+  for (int r = 0; r < rows; ++r) {
+    for (int j = 0; j < cols; ++j)
+      if (rng.uniform() < 0.6) p.a(r, j) = rng.uniform(-1, 1);
+    const double act = p.a.row(r).dot(x0);
+    const int kind = static_cast<int>(rng.uniform_int(0, 3));
+    p.row_lower[r] = kind == 1 ? -HUGE_VAL : act - (kind == 3 ? 0.0 : rng.uniform(0, 0.3));
+    p.row_upper[r] = kind == 0 ? HUGE_VAL : act + (kind == 3 ? 0.0 : rng.uniform(0, 0.3));
+  }
+  return p;
+}
+
+void expect_kkt(const LpProblem& p, const LpResult& r, double tol = 1e-7) {
+  ASSERT_EQ(r.status, LpStatus::kOptimal);
+  const Eigen::VectorXd act = p.a * r.x;
+  const Eigen::VectorXd d = p.cost - p.a.transpose() * r.row_dual;
+  for (int j = 0; j < p.num_cols(); ++j) {
+    EXPECT_GE(r.x[j], p.col_lower[j] - tol);
+    EXPECT_LE(r.x[j], p.col_upper[j] + tol);
+    if (p.col_lower[j] == p.col_upper[j]) continue;
+    if (r.x[j] > p.col_lower[j] + tol) {
+      EXPECT_LE(d[j], tol) << "column " << j;
+    }
+    if (r.x[j] < p.col_upper[j] - tol) {
+      EXPECT_GE(d[j], -tol) << "column " << j;
+    }
+  }
+  for (int i = 0; i < p.num_rows(); ++i) {
+    EXPECT_GE(act[i], p.row_lower[i] - tol);
+    EXPECT_LE(act[i], p.row_upper[i] + tol);
+    if (r.row_dual[i] > tol) {
+      EXPECT_NEAR(act[i], p.row_lower[i], tol) << "row " << i;
+    }
+    if (r.row_dual[i] < -tol) {
+      EXPECT_NEAR(act[i], p.row_upper[i], tol) << "row " << i;
+    }
+  }
+  EXPECT_NEAR(r.objective, p.cost.dot(r.x), 1e-12);
+}
+
+TEST(DualSimplex, RandomLpsSatisfyTheOptimalityConditions) {
+  Rng rng(7);
+  for (int t = 0; t < 300; ++t) {
+    SCOPED_TRACE("lp " + std::to_string(t));
+    const int rows = static_cast<int>(rng.uniform_int(0, 12));
+    const int cols = static_cast<int>(rng.uniform_int(1, 20));
+    const LpProblem p = random_lp(rng, rows, cols);
+    expect_kkt(p, solve_lp(p, nullptr));
+  }
+}
+
+TEST(DualSimplex, WarmStartsAfterBoundChangesAndAddedRowsMatchColdSolves) {
+  Rng rng(11);
+  for (int t = 0; t < 100; ++t) {
+    SCOPED_TRACE("lp " + std::to_string(t));
+    LpProblem p = random_lp(rng, 6, 12);
+    const LpResult first = solve_lp(p, nullptr);
+    ASSERT_EQ(first.status, LpStatus::kOptimal);
+    // Tighten a column's box around its optimal value and append a row cutting the optimum.
+    const int j = static_cast<int>(rng.uniform_int(0, 11));
+    p.col_upper[j] = std::max(p.col_lower[j], first.x[j] - 0.05);
+    const Eigen::RowVectorXd row = Eigen::RowVectorXd::Random(12) * 0.0 +
+                                   Eigen::RowVectorXd::Constant(12, rng.uniform(0.1, 1));
+    p.a.conservativeResize(7, Eigen::NoChange);
+    p.a.row(6) = row;
+    p.row_lower.conservativeResize(7);
+    p.row_upper.conservativeResize(7);
+    p.row_lower[6] = row.dot(first.x) + 0.01;
+    p.row_upper[6] = HUGE_VAL;
+    const Basis warm = extend_basis(first.basis, 12, 6, 7);
+    const LpResult w = solve_lp(p, &warm), c = solve_lp(p, nullptr);
+    ASSERT_EQ(w.status, c.status);
+    if (c.status == LpStatus::kOptimal) {
+      EXPECT_NEAR(w.objective, c.objective, 1e-9);
+      expect_kkt(p, w);
+    }
+  }
+}
+
+TEST(DualSimplex, InfeasibleLpsComeWithAValidFarkasRay) {
+  Rng rng(3);
+  int seen = 0;
+  for (int t = 0; t < 200; ++t) {
+    LpProblem p = random_lp(rng, 5, 8);
+    // Push one row's range beyond what the column box allows.
+    double max_act = 0;
+    for (int j = 0; j < 8; ++j)
+      max_act += std::max(p.a(0, j) * p.col_lower[j], p.a(0, j) * p.col_upper[j]);
+    p.row_lower[0] = max_act + rng.uniform(0.01, 1);
+    p.row_upper[0] = HUGE_VAL;
+    const LpResult r = solve_lp(p, nullptr);
+    ASSERT_EQ(r.status, LpStatus::kInfeasible) << t;
+    // 0 = y^T (A x - s) for every feasible (x, s). Show that g^T x - y^T s (g = A^T y) is
+    // bounded away from 0 over the boxes for y = +-ray, after zeroing the entries whose row
+    // range is unbounded in the harmful direction (any y is allowed, so this stays valid).
+    bool proven = false;
+    for (double sign : {1.0, -1.0}) {
+      Eigen::VectorXd y = sign * r.row_dual;
+      for (int i = 0; i < 5; ++i) {
+        if (y[i] > 0 && !std::isfinite(p.row_upper[i])) y[i] = 0;
+        if (y[i] < 0 && !std::isfinite(p.row_lower[i])) y[i] = 0;
+      }
+      const Eigen::VectorXd g = p.a.transpose() * y;
+      double low = 0;  // min over the boxes of g^T x - y^T s
+      for (int j = 0; j < 8; ++j) low += std::min(g[j] * p.col_lower[j], g[j] * p.col_upper[j]);
+      for (int i = 0; i < 5; ++i)
+        if (y[i] != 0) low -= y[i] > 0 ? y[i] * p.row_upper[i] : y[i] * p.row_lower[i];
+      proven = proven || low > 1e-9;
+    }
+    EXPECT_TRUE(proven) << t;
+    ++seen;
+  }
+  EXPECT_EQ(seen, 200);
+}
+
+TEST(DualSimplex, SmallLpWithAClosedFormOptimum) {
+  // min -x - y  s.t.  x + 2y <= 4, 3x + y <= 6, 0 <= x, y <= 10: optimum at (8/5, 6/5).
+  LpProblem p;
+  p.a.resize(2, 2);
+  p.a << 1, 2, 3, 1;
+  p.cost = Eigen::Vector2d(-1, -1);
+  p.col_lower = Eigen::Vector2d(0, 0);
+  p.col_upper = Eigen::Vector2d(10, 10);
+  p.row_lower = Eigen::Vector2d(-HUGE_VAL, -HUGE_VAL);
+  p.row_upper = Eigen::Vector2d(4, 6);
+  const LpResult r = solve_lp(p, nullptr);
+  ASSERT_EQ(r.status, LpStatus::kOptimal);
+  EXPECT_NEAR(r.x[0], 1.6, 1e-12);
+  EXPECT_NEAR(r.x[1], 1.2, 1e-12);
+  EXPECT_NEAR(r.objective, -2.8, 1e-12);
+}
+
+}  // namespace
+}  // namespace formbench::milp
