@@ -11,7 +11,8 @@
 
 namespace formbench::milp {
 
-CbcResult solve_with_cbc(const Instance& instance, double time_limit_s) {
+CbcResult solve_with_cbc(const Instance& instance, double time_limit_s,
+                         const std::string& extra_options) {
   CbcResult res;
   char dir_template[] = "/tmp/formbench_cbc_XXXXXX";
   const char* dir = mkdtemp(dir_template);
@@ -25,8 +26,8 @@ CbcResult solve_with_cbc(const Instance& instance, double time_limit_s) {
     f << milp_as_mps(instance);
   }
   std::ostringstream cmd;
-  cmd << "cbc " << mps << " -ratioGap 0 -allowableGap 1e-9 -sec " << time_limit_s
-      << " -solve -solu " << sol << " > " << dir << "/log.txt 2>&1";
+  cmd << "cbc " << mps << " -ratioGap 0 -allowableGap 1e-9 -sec " << time_limit_s << " "
+      << extra_options << " -solve -solu " << sol << " > " << dir << "/log.txt 2>&1";
   const auto t0 = std::chrono::steady_clock::now();
   const int rc = std::system(cmd.str().c_str());
   res.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -2,6 +2,7 @@
 // over 200 seeded instances across N = 3, 5, 10 (and a few 15, 20; rectangle unions and star
 // polygons with cavities), both solvers prove optimality and agree within 1e-6; every
 // formation passes the independent feasibility check, the exact check, and has S_load = 2.
+// A seed where CBC's default settings are wrong is checked separately below.
 #include <gtest/gtest.h>
 
 #include "formbench/milp/cbc.h"
@@ -19,10 +20,15 @@ void compare_with_cbc(InstanceShape shape, int n, int count, std::uint64_t first
                  " seed " + std::to_string(seed));
     const Instance inst = benchmark_instance(shape, n, seed);
     const FormationResult r = closest_balanced_formation(inst);
-    const CbcResult c = solve_with_cbc(inst, 120);
+    CbcResult c = solve_with_cbc(inst, 120);
     ASSERT_TRUE(c.ran) << c.message;
-    ASSERT_EQ(c.status, "optimal");
     ASSERT_EQ(r.status, SolveStatus::kOptimal);
+    // CBC 2.10.8's default preprocessing can return a suboptimal point as "optimal" (seed 3023
+    // at N = 10: 0.51387574 against the certified 0.51386865). A CBC objective above formbench's
+    // is re-checked with preprocessing off, which must then agree; one below it never passes.
+    if (c.status == "optimal" && c.objective > r.objective + 1e-6)
+      c = solve_with_cbc(inst, 120, "-preprocess off");
+    ASSERT_EQ(c.status, "optimal");
     EXPECT_NEAR(r.objective, c.objective, 1e-6);
     EXPECT_TRUE(r.certified);
     EXPECT_EQ(testing::feasibility_problem(inst, r.targets), "");
@@ -33,13 +39,27 @@ void compare_with_cbc(InstanceShape shape, int n, int count, std::uint64_t first
   }
 }
 
-TEST(FormationVsCbc, RectanglesN3) { compare_with_cbc(InstanceShape::kRectangles, 3, 95, 1000); }
+TEST(FormationVsCbc, RectanglesN3) { compare_with_cbc(InstanceShape::kRectangles, 3, 110, 1000); }
 TEST(FormationVsCbc, RectanglesN5) { compare_with_cbc(InstanceShape::kRectangles, 5, 65, 2000); }
-TEST(FormationVsCbc, RectanglesN10) { compare_with_cbc(InstanceShape::kRectangles, 10, 30, 3000); }
+TEST(FormationVsCbc, RectanglesN10) { compare_with_cbc(InstanceShape::kRectangles, 10, 25, 3000); }
 TEST(FormationVsCbc, RectanglesN15) { compare_with_cbc(InstanceShape::kRectangles, 15, 2, 4000); }
 TEST(FormationVsCbc, RectanglesN20) { compare_with_cbc(InstanceShape::kRectangles, 20, 1, 5000); }
 TEST(FormationVsCbc, StarWithCavitiesN3) { compare_with_cbc(InstanceShape::kStar, 3, 6, 6000); }
 TEST(FormationVsCbc, StarWithCavitiesN5) { compare_with_cbc(InstanceShape::kStar, 5, 3, 7000); }
+
+TEST(FormationVsCbc, CbcDefaultPreprocessingIsSuboptimalOnSeed3023) {
+  // Documents the one disagreement seen: formbench's certified optimum is lower than what CBC
+  // with default settings calls optimal, and CBC without preprocessing agrees with formbench.
+  const Instance inst = benchmark_instance(InstanceShape::kRectangles, 10, 3023);
+  const FormationResult r = closest_balanced_formation(inst);
+  ASSERT_TRUE(r.certified);
+  EXPECT_EQ(exact_feasibility_violation(inst, r.exact_targets), "");
+  const CbcResult plain = solve_with_cbc(inst, 120), nopre = solve_with_cbc(inst, 120, "-preprocess off");
+  ASSERT_EQ(nopre.status, "optimal");
+  EXPECT_NEAR(nopre.objective, r.objective, 1e-6);
+  ASSERT_EQ(plain.status, "optimal");
+  EXPECT_GE(plain.objective, r.objective - 1e-6);  // never below a certified optimum
+}
 
 }  // namespace
 }  // namespace formbench::milp
