@@ -124,6 +124,7 @@ void add_milp_commands(CLI::App& app, Action* action) {
       int instances = 20;
       std::uint64_t seed = 1;
       double time_limit = 60;
+      bool skip_cbc = false;
       Format format = Format::kText;
     };
     auto o = std::make_shared<Opts>();
@@ -137,6 +138,7 @@ void add_milp_commands(CLI::App& app, Action* action) {
     cmd->add_option("--time-limit", o->time_limit, "Per-solve limit for both solvers, seconds")
         ->capture_default_str();
     cmd->add_option("--csv", o->csv, "Write every run to this CSV file");
+    cmd->add_flag("--skip-cbc", o->skip_cbc, "Time formbench alone (CBC columns stay empty)");
     add_format_option(cmd, &o->format);
     on_run(cmd, action, [o]() {
       const std::vector<int> ns = parse_int_list(o->ns, "--n");
@@ -164,8 +166,11 @@ void add_milp_commands(CLI::App& app, Action* action) {
             const std::uint64_t seed = o->seed + static_cast<std::uint64_t>(k);
             const Instance inst = milp::benchmark_instance(shape, n, seed);
             const milp::FormationResult r = milp::closest_balanced_formation(inst, settings);
-            const milp::CbcResult c = milp::solve_with_cbc(inst, o->time_limit);
-            require(c.ran, "bench-milp: " + c.message);
+            milp::CbcResult c;
+            if (!o->skip_cbc) {
+              c = milp::solve_with_cbc(inst, o->time_limit);
+              require(c.ran, "bench-milp: " + c.message);
+            }
             const bool fo = r.status == milp::SolveStatus::kOptimal;
             const bool co = c.status == "optimal";
             const bool agree =
