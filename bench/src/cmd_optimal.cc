@@ -42,8 +42,7 @@ nlohmann::json result_json(const Instance& inst, const milp::FormationResult& r)
                       {"safe_bound", finite_or_null(r.safe_bound)},
                       {"n", inst.robots.size()},
                       {"spacing", inst.spacing}};
-  if (!r.targets.empty())
-    j["s_load"] = evaluate_loads(inst.footprint, inst.com, r.targets).s_load;
+  if (!r.targets.empty()) j["s_load"] = evaluate_loads(inst.footprint, inst.com, r.targets).s_load;
   return j;
 }
 
@@ -133,7 +132,8 @@ void add_milp_commands(CLI::App& app, Action* action) {
     cmd->add_option("--n", o->ns, "Team sizes, comma separated")->capture_default_str();
     cmd->add_option("--shapes", o->shapes, "Footprints: rect (Table IV), star (E5 with cavities)")
         ->capture_default_str();
-    cmd->add_option("--instances", o->instances, "Instances per N and shape")->capture_default_str();
+    cmd->add_option("--instances", o->instances, "Instances per N and shape")
+        ->capture_default_str();
     cmd->add_option("--seed", o->seed, "First seed")->capture_default_str();
     cmd->add_option("--time-limit", o->time_limit, "Per-solve limit for both solvers, seconds")
         ->capture_default_str();

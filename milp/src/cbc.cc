@@ -1,11 +1,11 @@
 #include "formbench/milp/cbc.h"
 
+#include <unistd.h>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
-#include <unistd.h>
 
 #include "formbench/milp/export.h"
 

@@ -191,9 +191,7 @@ class Solver {
   double column_dot(const Eigen::VectorXd& v, int j) const {
     return j < n_ ? v.dot(p_.a.col(j)) : -v[j - n_];
   }
-  double value(int j) const {
-    return status_[j] == VarStatus::kAtUpper ? hi_[j] : lo_[j];
-  }
+  double value(int j) const { return status_[j] == VarStatus::kAtUpper ? hi_[j] : lo_[j]; }
 
   // Installs a basis: exactly m basic variables, finite bounds on the nonbasic ones, and a
   // nonsingular B. Returns false otherwise.
@@ -216,9 +214,8 @@ class Solver {
     // feasible for them.
     for (int j = n_; j < n_ + m_; ++j) {
       if (status_[j] == VarStatus::kBasic) continue;
-      const bool wrong = status_[j] == VarStatus::kAtLower
-                             ? d_[j] < -s_.dual_feasibility_tolerance
-                             : d_[j] > s_.dual_feasibility_tolerance;
+      const bool wrong = status_[j] == VarStatus::kAtLower ? d_[j] < -s_.dual_feasibility_tolerance
+                                                           : d_[j] > s_.dual_feasibility_tolerance;
       if (wrong && !(std::isfinite(lo_[j]) && std::isfinite(hi_[j]))) return false;
     }
     return true;

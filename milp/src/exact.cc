@@ -207,8 +207,8 @@ ExactSolution certify_incumbent(const Model& m, const Instance& inst,
     double best_slack = -HUGE_VAL;
     for (int k = 0; k < static_cast<int>(m.regions.size()); ++k) {
       const Region& r = m.regions[k];
-      double slack = std::min({q[i].x - r.box.min.x, r.box.max.x - q[i].x, q[i].y - r.box.min.y,
-                               r.box.max.y - q[i].y});
+      double slack = std::min(
+          {q[i].x - r.box.min.x, r.box.max.x - q[i].x, q[i].y - r.box.min.y, r.box.max.y - q[i].y});
       for (size_t e = 0; e < r.ring.size(); ++e) {
         const Vec2 a = r.ring[e], b = r.ring[(e + 1) % r.ring.size()];
         slack = std::min(slack, cross(b - a, q[i] - a) / norm(b - a));

@@ -38,7 +38,8 @@ struct ExactSolution {
 // Rational targets for the incumbent leaf: decisions are completed for every robot and pair
 // that is within 1e-7 of a constraint, the completed LP is re-solved (warm) in doubles, its
 // basis is solved exactly, and the rational point is checked with the independent exact
-// checker; when that fails, the decisions are tightened by a 1e-11 margin (LP primal tolerance 1e-13) and it is redone.
+// checker; when that fails, the decisions are tightened by a 1e-11 margin (LP primal tolerance
+// 1e-13) and it is redone.
 ExactSolution certify_incumbent(const Model& m, const Instance& inst,
                                 const std::vector<Decision>& decisions, const Basis& basis,
                                 int rows, const Eigen::VectorXd& x, double tol,

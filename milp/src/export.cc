@@ -52,10 +52,10 @@ BigM make_big_m(const Instance& inst) {
     X[i] = b.add_var("X" + s, bb.min.x, bb.max.x, false, 0);
     Y[i] = b.add_var("Y" + s, bb.min.y, bb.max.y, false, 0);
     const Vec2 p = m.start[i];
-    const int u = b.add_var("u" + s, 0, std::max(std::fabs(p.x - bb.min.x), std::fabs(p.x - bb.max.x)),
-                            false, 1);
-    const int v = b.add_var("v" + s, 0, std::max(std::fabs(p.y - bb.min.y), std::fabs(p.y - bb.max.y)),
-                            false, 1);
+    const int u = b.add_var(
+        "u" + s, 0, std::max(std::fabs(p.x - bb.min.x), std::fabs(p.x - bb.max.x)), false, 1);
+    const int v = b.add_var(
+        "v" + s, 0, std::max(std::fabs(p.y - bb.min.y), std::fabs(p.y - bb.max.y)), false, 1);
     b.rows.push_back({"dxm" + s, {{u, 1}, {X[i], -1}}, 'G', -p.x});
     b.rows.push_back({"dxp" + s, {{u, 1}, {X[i], 1}}, 'G', p.x});
     b.rows.push_back({"dym" + s, {{v, 1}, {Y[i], -1}}, 'G', -p.y});
@@ -88,10 +88,13 @@ BigM make_big_m(const Instance& inst) {
         if (p.x == q.x || p.y == q.y) continue;
         const double nx = -(q.y - p.y), ny = q.x - p.x, h = nx * p.x + ny * p.y;
         // Smallest value of nx X + ny Y over the bounding box.
-        const double low = std::min(nx * bb.min.x, nx * bb.max.x) + std::min(ny * bb.min.y, ny * bb.max.y);
+        const double low =
+            std::min(nx * bb.min.x, nx * bb.max.x) + std::min(ny * bb.min.y, ny * bb.max.y);
         const double big = std::max(0.0, h - low);
-        b.rows.push_back({"re" + sk + "_" + std::to_string(e), {{X[i], nx}, {Y[i], ny}, {z, -big}},
-                          'G', h - big});
+        b.rows.push_back({"re" + sk + "_" + std::to_string(e),
+                          {{X[i], nx}, {Y[i], ny}, {z, -big}},
+                          'G',
+                          h - big});
       }
     }
     b.rows.push_back(one);
@@ -108,8 +111,10 @@ BigM make_big_m(const Instance& inst) {
         const double sign = d % 2 == 0 ? 1 : -1;
         const double big = s + (xdir ? bb.width() : bb.height());
         const int a = xdir ? X[i] : Y[i], c = xdir ? X[j] : Y[j];
-        b.rows.push_back({"s" + sij + "_" + std::to_string(d), {{a, sign}, {c, -sign}, {w, -big}},
-                          'G', s - big});
+        b.rows.push_back({"s" + sij + "_" + std::to_string(d),
+                          {{a, sign}, {c, -sign}, {w, -big}},
+                          'G',
+                          s - big});
       }
       b.rows.push_back(any);
     }
@@ -177,7 +182,8 @@ std::string milp_as_mps(const Instance& instance) {
     }
     const std::string& name = b.vars[v].name;
     if (b.vars[v].cost != 0) o << " " << name << " obj " << num(b.vars[v].cost) << "\n";
-    for (const auto& [r, c] : cols[v]) o << " " << name << " " << b.rows[r].name << " " << num(c) << "\n";
+    for (const auto& [r, c] : cols[v])
+      o << " " << name << " " << b.rows[r].name << " " << num(c) << "\n";
     if (cols[v].empty() && b.vars[v].cost == 0) o << " " << name << " obj 0\n";
   }
   if (in_int) o << " MARKER 'MARKER' 'INTEND'\n";

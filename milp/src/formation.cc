@@ -46,11 +46,16 @@ void validate_settings(const Settings& s) {
 
 std::string status_name(SolveStatus s) {
   switch (s) {
-    case SolveStatus::kOptimal: return "optimal";
-    case SolveStatus::kInfeasible: return "infeasible";
-    case SolveStatus::kTimeLimit: return "time_limit";
-    case SolveStatus::kNodeLimit: return "node_limit";
-    case SolveStatus::kNumericalTrouble: return "numerical_trouble";
+    case SolveStatus::kOptimal:
+      return "optimal";
+    case SolveStatus::kInfeasible:
+      return "infeasible";
+    case SolveStatus::kTimeLimit:
+      return "time_limit";
+    case SolveStatus::kNodeLimit:
+      return "node_limit";
+    case SolveStatus::kNumericalTrouble:
+      return "numerical_trouble";
   }
   return "unknown";
 }
@@ -80,8 +85,8 @@ Model make_model(const Instance& inst) {
     }
   }
   for (const Vec2& p : m.start)
-    m.anchor.push_back({std::clamp(p.x, m.bbox.min.x, m.bbox.max.x),
-                        std::clamp(p.y, m.bbox.min.y, m.bbox.max.y)});
+    m.anchor.push_back(
+        {std::clamp(p.x, m.bbox.min.x, m.bbox.max.x), std::clamp(p.y, m.bbox.min.y, m.bbox.max.y)});
   return m;
 }
 
@@ -117,8 +122,8 @@ std::vector<Vec2> targets_of(const Model& m, const Eigen::VectorXd& x) {
 
 // How far q lies outside region k (0 inside): box sides and slanted edges, in metres.
 double region_violation(const detail::Region& r, Vec2 q) {
-  double v = std::max({r.box.min.x - q.x, q.x - r.box.max.x, r.box.min.y - q.y, q.y - r.box.max.y,
-                       0.0});
+  double v =
+      std::max({r.box.min.x - q.x, q.x - r.box.max.x, r.box.min.y - q.y, q.y - r.box.max.y, 0.0});
   const size_t k = r.ring.size();
   for (size_t e = 0; e < k; ++e) {
     const Vec2 a = r.ring[e], b = r.ring[(e + 1) % k];
@@ -455,18 +460,14 @@ FormationResult BranchAndBound::run() {
       }
       res.lp_iterations = lp_iterations_;
       if (s_.certify) {
-        res.safe_bound = std::min(safe_bound_, bound);
-        if (stop == SolveStatus::kOptimal) res.safe_bound = safe_bound_;
+        // Open nodes (after a limit) have only floating-point bounds: no safe bound then.
+        res.safe_bound = stop == SolveStatus::kOptimal ? safe_bound_ : -HUGE_VAL;
         const double closes = std::max(s_.absolute_gap, s_.relative_gap * std::fabs(res.objective));
         res.certified = stop == SolveStatus::kOptimal && res.exact_feasible &&
                         res.objective - res.safe_bound <= closes + 1e-12;
         if (res.certified) res.bound = std::min(res.bound, res.safe_bound);
       }
       res.gap = std::max(0.0, res.objective - res.bound) / std::max(std::fabs(res.objective), 1e-9);
-      if (stop == SolveStatus::kOptimal &&
-          res.objective - res.bound <= std::max(s_.absolute_gap, s_.relative_gap * res.objective))
-        res.gap = std::max(0.0, res.objective - res.bound) /
-                  std::max(std::fabs(res.objective), 1e-9);
     }
   }
   if (s_.debug_solution && res.status == SolveStatus::kOptimal &&

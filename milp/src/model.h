@@ -65,10 +65,8 @@ void add_ring_rows(const Ring& ring, int i, const Model& m, T margin, LpData<T>*
     const T nx = -(T(q.y) - T(p.y)), ny = T(q.x) - T(p.x);
     const T h = nx * T(p.x) + ny * T(p.y);
     const T norm1 = T(nx < 0 ? T(-nx) : nx) + T(ny < 0 ? T(-ny) : ny);
-    std::vector<std::pair<int, T>> row = {{col_a(i, 0), nx},
-                                          {col_b(i, 0), -nx},
-                                          {col_a(i, 1), ny},
-                                          {col_b(i, 1), -ny}};
+    std::vector<std::pair<int, T>> row = {
+        {col_a(i, 0), nx}, {col_b(i, 0), -nx}, {col_a(i, 1), ny}, {col_b(i, 1), -ny}};
     lp->rows.push_back(std::move(row));
     lp->row_lo.push_back(h + margin * norm1 - nx * T(m.anchor[i].x) - ny * T(m.anchor[i].y));
     lp->row_hi.push_back(T(0));

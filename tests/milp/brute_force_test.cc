@@ -103,7 +103,8 @@ Instance tiny_rect_instance(int n, std::uint64_t seed, double spacing) {
   inst.com = inst.footprint.centroid();
   // Half the instances shift the CoM to a random point of the footprint.
   if (seed % 2) inst.com = uniform_point_in(inst.footprint, rng);
-  for (int i = 0; i < n; ++i) inst.robots.push_back({rng.uniform(-0.5, 0.5), rng.uniform(-0.5, 0.5)});
+  for (int i = 0; i < n; ++i)
+    inst.robots.push_back({rng.uniform(-0.5, 0.5), rng.uniform(-0.5, 0.5)});
   inst.spacing = spacing;
   return inst;
 }
@@ -146,7 +147,8 @@ TEST(BruteForce, StarPolygonsN2) {
     inst.footprint = Footprint(random_star_polygon(rng, {0, 0}, st));
     inst.com = inst.footprint.centroid() + Vec2{rng.uniform(-0.02, 0.02), rng.uniform(-0.02, 0.02)};
     if (!inst.footprint.contains(inst.com)) inst.com = inst.footprint.centroid();
-    for (int i = 0; i < 2; ++i) inst.robots.push_back({rng.uniform(-0.5, 0.5), rng.uniform(-0.5, 0.5)});
+    for (int i = 0; i < 2; ++i)
+      inst.robots.push_back({rng.uniform(-0.5, 0.5), rng.uniform(-0.5, 0.5)});
     inst.spacing = 0.1;
     std::vector<Piece> pieces;
     for (const Ring& ring : inst.footprint.convex_decomposition()) {

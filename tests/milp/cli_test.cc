@@ -32,8 +32,9 @@ TEST(OptimalCli, JsonHasTheSpecKeysAndExportsAgreeWithCbc) {
   const std::string dir = temp_dir();
   const Instance inst = milp::benchmark_instance(milp::InstanceShape::kRectangles, 5, 42);
   write_text(dir + "/i.json", instance_to_json(inst).dump());
-  const auto r = run_formbench("optimal --instance '" + dir + "/i.json' --format json --export-lp '" +
-                               dir + "/m.lp' --export-mps '" + dir + "/m.mps'");
+  const auto r =
+      run_formbench("optimal --instance '" + dir + "/i.json' --format json --export-lp '" + dir +
+                    "/m.lp' --export-mps '" + dir + "/m.mps'");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const nlohmann::json j = nlohmann::json::parse(r.out);
   for (const char* k : {"status", "objective", "bound", "targets", "nodes", "time_s", "certified",
@@ -64,7 +65,8 @@ TEST(OptimalCli, InfeasibleIsAStatusNotAnError) {
 
 TEST(OptimalCli, BadInputExitsTwoWithAOneLineMessage) {
   const std::string dir = temp_dir();
-  write_text(dir + "/bad.json", R"({"footprint": {"rectangles": [[0,0,1]]}, "robots": [[0.5,0.5]]})");
+  write_text(dir + "/bad.json",
+             R"({"footprint": {"rectangles": [[0,0,1]]}, "robots": [[0.5,0.5]]})");
   auto r = run_formbench("optimal --instance '" + dir + "/bad.json' --format json");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_TRUE(r.out.empty());
@@ -73,7 +75,8 @@ TEST(OptimalCli, BadInputExitsTwoWithAOneLineMessage) {
   r = run_formbench("optimal --instance '" + dir + "/missing.json'");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("missing.json"), std::string::npos);
-  write_text(dir + "/ok.json", R"({"footprint": {"rectangles": [[0,0,1,1]]}, "robots": [[0.5,0.5]]})");
+  write_text(dir + "/ok.json",
+             R"({"footprint": {"rectangles": [[0,0,1,1]]}, "robots": [[0.5,0.5]]})");
   r = run_formbench("optimal --instance '" + dir + "/ok.json' --time-limit -1");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("time-limit"), std::string::npos) << r.err;
@@ -83,7 +86,8 @@ TEST(OptimalCli, BadInputExitsTwoWithAOneLineMessage) {
 
 TEST(OptimalCli, TextFormatAndBenchCommandRun) {
   const std::string dir = temp_dir();
-  write_text(dir + "/ok.json", R"({"footprint": {"rectangles": [[0,0,1,1]]}, "robots": [[0.5,0.5],[0.9,0.9]]})");
+  write_text(dir + "/ok.json",
+             R"({"footprint": {"rectangles": [[0,0,1,1]]}, "robots": [[0.5,0.5],[0.9,0.9]]})");
   auto r = run_formbench("optimal --instance '" + dir + "/ok.json'");
   EXPECT_EQ(r.exit_code, 0);
   EXPECT_NE(r.out.find("status optimal"), std::string::npos);

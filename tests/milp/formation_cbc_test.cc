@@ -54,7 +54,8 @@ TEST(FormationVsCbc, CbcDefaultPreprocessingIsSuboptimalOnSeed3023) {
   const FormationResult r = closest_balanced_formation(inst);
   ASSERT_TRUE(r.certified);
   EXPECT_EQ(exact_feasibility_violation(inst, r.exact_targets), "");
-  const CbcResult plain = solve_with_cbc(inst, 120), nopre = solve_with_cbc(inst, 120, "-preprocess off");
+  const CbcResult plain = solve_with_cbc(inst, 120),
+                  nopre = solve_with_cbc(inst, 120, "-preprocess off");
   ASSERT_EQ(nopre.status, "optimal");
   EXPECT_NEAR(nopre.objective, r.objective, 1e-6);
   ASSERT_EQ(plain.status, "optimal");

@@ -9,11 +9,11 @@
 namespace formbench::milp {
 
 struct CbcResult {
-  bool ran = false;         // the cbc process ran and wrote a solution file
-  std::string status;       // "optimal", "infeasible", "time_limit", or CBC's first word
-  double objective = 0;     // when a solution was found
-  double time_s = 0;        // wall clock of the whole cbc process
-  std::string message;      // why it did not run, when !ran
+  bool ran = false;      // the cbc process ran and wrote a solution file
+  std::string status;    // "optimal", "infeasible", "time_limit", or CBC's first word
+  double objective = 0;  // when a solution was found
+  double time_s = 0;     // wall clock of the whole cbc process
+  std::string message;   // why it did not run, when !ran
 };
 
 // Writes the instance's MILP as MPS to a temporary file, runs

@@ -48,10 +48,10 @@ using Basis = std::vector<VarStatus>;
 
 struct LpResult {
   LpStatus status = LpStatus::kNumericalTrouble;
-  double objective = 0;       // c^T x when optimal
-  Eigen::VectorXd x;          // column values
-  Eigen::VectorXd row_dual;   // y with c - A^T y = reduced costs (optimal), or a Farkas ray
-  Basis basis;                // final basis (columns, then rows)
+  double objective = 0;      // c^T x when optimal
+  Eigen::VectorXd x;         // column values
+  Eigen::VectorXd row_dual;  // y with c - A^T y = reduced costs (optimal), or a Farkas ray
+  Basis basis;               // final basis (columns, then rows)
   int iterations = 0;
 };
 

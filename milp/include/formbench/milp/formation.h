@@ -79,11 +79,13 @@ struct FormationResult {
   long nodes = 0;
   long lp_iterations = 0;
   double time_s = 0;
-  bool exact_feasible = false;   // exact_targets pass the exact feasibility check
-  double safe_bound = -HUGE_VAL; // Neumaier-Shcherbina bound over all leaves (rational)
-  bool certified = false;        // exact_feasible, and safe_bound closes the gap
-  long debug_violations = 0;     // debug-solution mode only
-  std::string debug_message;     // first violation, when any
+  bool exact_feasible = false;  // exact_targets pass the exact feasibility check
+  // Neumaier-Shcherbina bound: the minimum over all closed leaves of their rational safe
+  // bounds (+inf for exactly proven infeasible leaves); -inf after a limit.
+  double safe_bound = -HUGE_VAL;
+  bool certified = false;     // exact_feasible, and safe_bound closes the gap
+  long debug_violations = 0;  // debug-solution mode only
+  std::string debug_message;  // first violation, when any
 };
 
 // Solves the instance's L1-closest balanced formation to proven optimality (or infeasibility),
