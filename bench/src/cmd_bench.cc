@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <cmath>
 #include <csignal>
 #include <iostream>
 
@@ -18,6 +19,7 @@
 #include "formbench/lib/error.h"
 #include "formbench/lib/instance.h"
 #include "formbench/lib/svg.h"
+#include "formbench/milp/formation.h"
 #include "store.h"
 
 namespace formbench::cli {
@@ -54,9 +56,37 @@ MethodRegistry cli_registry() {
   return reg;
 }
 
-// The L1 scorer: the MILP of SPEC §3 (closest balanced formation) once milp lands; until then
-// every run is "unscored" and the L1 rows of the tables read "–".
-Scorer cli_scorer() { return bench::unscored_scorer(); }
+// The L1 scorer (paper §IV-D, SPEC §3): the L1 transport cost from the final formation to the
+// closest balanced formation with spacing 2 r_a, solved to proven optimality by formbench's own
+// branch-and-bound on the run's footprint (rectangles for Table IV, convex pieces for E1-E5).
+Scorer cli_scorer() {
+  Scorer s;
+  s.name = "milp";
+  const milp::Settings settings = milp::default_settings();
+  s.description = {{"solver", "formbench::milp::closest_balanced_formation"},
+                   {"spacing", "2 * agent_radius (L-infinity)"},
+                   {"time_limit_s", settings.time_limit_s},
+                   {"node_limit", settings.node_limit},
+                   {"absolute_gap", settings.absolute_gap},
+                   {"relative_gap", settings.relative_gap},
+                   {"certify", settings.certify}};
+  s.fn = [settings](const Scene& scene, const std::vector<Vec2>& formation) {
+    Instance inst;
+    inst.footprint = scene.footprint;
+    inst.com = scene.com;
+    inst.robots = formation;
+    inst.spacing = 2.0 * scene.agent_radius;
+    const milp::FormationResult r = milp::closest_balanced_formation(inst, settings);
+    bench::Score score;
+    score.status = milp::status_name(r.status);
+    if (!r.targets.empty()) score.l1_cost = r.objective;
+    if (std::isfinite(r.bound)) score.bound = r.bound;
+    score.certified = r.certified;
+    score.optimal = r.targets;
+    return score;
+  };
+  return s;
+}
 
 // ---------------------------------------------------------------------------------------------
 // Interruption: the first SIGINT/SIGTERM asks the study to start no new run; runs in flight
