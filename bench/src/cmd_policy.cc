@@ -1,8 +1,166 @@
-// Subcommands of this group arrive with their module; none is registered yet.
+// `formbench act`, `formbench eval` and `formbench tune` (SPEC §7): the policy runner's CLI.
+#include <iostream>
+#include <memory>
+
+#include <fmt/core.h>
+
 #include "cli_common.h"
+#include "formbench/lib/error.h"
+#include "formbench/lib/instance.h"
+#include "formbench/policy/episode.h"
+#include "formbench/policy/policy_file.h"
+#include "formbench/policy/scripted.h"
 
 namespace formbench::cli {
+namespace {
 
-void add_policy_commands(CLI::App& /*app*/, Action* /*action*/) {}
+using namespace formbench::policy;
+
+nlohmann::json evaluation_json(const EvaluationResult& r, const Controller& c,
+                               const EpisodeSettings& s) {
+  nlohmann::json episodes = nlohmann::json::array();
+  for (const EpisodeResult& e : r.episodes) {
+    nlohmann::json fp = nlohmann::json::array();
+    for (const Vec2& p : e.final_positions) fp.push_back({p.x, p.y});
+    episodes.push_back({{"seed", e.seed},
+                        {"success", e.success},
+                        {"success_step", e.success_step},
+                        {"steps", e.steps},
+                        {"return", e.mean_return},
+                        {"collision_steps", e.collision_steps},
+                        {"final_positions", fp},
+                        {"final_headings", e.final_headings},
+                        {"final_s_load", e.final_loads.s_load},
+                        {"final_strict_success", e.final_loads.strict_success},
+                        {"trajectory_hash", fmt::format("{:016x}", e.trajectory_hash)}});
+  }
+  return {{"controller", c.name()},
+          {"env", env_name(r.env)},
+          {"n", r.n},
+          {"runs", r.runs},
+          {"seed", r.seed},
+          {"max_steps", s.max_steps},
+          {"sr", r.sr},
+          {"mes", r.mes},
+          {"mean_return", r.mean_return},
+          {"collisions_per_episode", r.collisions_per_episode},
+          {"wall_s", r.wall_s},
+          {"physics", physics_to_json(s.physics)},
+          {"observation_layout", c.layout().to_json()},
+          {"episodes", episodes}};
+}
+
+}  // namespace
+
+void add_policy_commands(CLI::App& app, Action* action) {
+  {
+    struct Opts {
+      std::string policy, obs;
+      bool stochastic = false;
+      std::uint64_t seed = 0;
+      Format format = Format::kText;
+    };
+    auto o = std::make_shared<Opts>();
+    CLI::App* cmd =
+        app.add_subcommand("act", "Actions of an imported actor for given observations");
+    cmd->add_option("--policy", o->policy, "Weights file (safetensors, see tools/export_policy.py)")
+        ->required();
+    cmd->add_option("--obs", o->obs, "JSON file {\"obs\": [[...], ...]}, one row per agent")
+        ->required();
+    cmd->add_flag("--stochastic", o->stochastic, "Sample from the TanhNormal instead of its mode");
+    cmd->add_option("--seed", o->seed, "Seed of the stochastic actions")->capture_default_str();
+    add_format_option(cmd, &o->format);
+    on_run(cmd, action, [o]() {
+      const LoadedPolicy p = load_policy(o->policy);
+      const nlohmann::json j = read_json_file(o->obs);
+      require(j.is_object() && j.contains("obs") && j["obs"].is_array(),
+              o->obs + ": expected an object with an \"obs\" array of rows");
+      const int dim = p.actor.input_dim();
+      std::vector<float> obs;
+      int rows = 0;
+      for (const auto& row : j["obs"]) {
+        require(row.is_array() && static_cast<int>(row.size()) == dim,
+                o->obs + ": row " + std::to_string(rows) + " must hold " + std::to_string(dim) +
+                    " numbers (the policy's observation dimension)");
+        for (const auto& v : row) {
+          require(v.is_number() && std::isfinite(v.get<double>()),
+                  o->obs + ": row " + std::to_string(rows) +
+                      " holds a non-finite or non-numeric value");
+          obs.push_back(v.get<float>());
+        }
+        ++rows;
+      }
+      std::vector<float> act(static_cast<size_t>(rows) * 2);
+      if (o->stochastic) {
+        std::vector<Rng> rngs;
+        for (int r = 0; r < rows; ++r)
+          rngs.push_back(Rng::stream(o->seed, static_cast<std::uint64_t>(r)));
+        std::vector<Rng*> ptr;
+        for (Rng& r : rngs) ptr.push_back(&r);
+        p.actor.sample(obs.data(), rows, p.meta.u_range, ptr, act.data());
+      } else {
+        p.actor.act(obs.data(), rows, p.meta.u_range, act.data());
+      }
+      nlohmann::json actions = nlohmann::json::array();
+      for (int r = 0; r < rows; ++r) actions.push_back({act[2 * r], act[2 * r + 1]});
+      if (o->format == Format::kJson) {
+        print_json({{"actions", actions}});
+      } else {
+        for (int r = 0; r < rows; ++r)
+          std::cout << "agent " << r << ": v " << act[2 * r] << " omega " << act[2 * r + 1] << "\n";
+      }
+      return 0;
+    });
+  }
+  {
+    struct Opts {
+      std::string policy, env = "E1";
+      int n = 5, runs = 150, max_steps = 400, jobs = 1;
+      std::uint64_t seed = 0;
+      bool stochastic = false, no_stop = false;
+      Format format = Format::kText;
+    };
+    auto o = std::make_shared<Opts>();
+    CLI::App* cmd =
+        app.add_subcommand("eval", "Evaluate a policy or scripted controller (SR, MES)");
+    cmd->add_option("--policy", o->policy,
+                    "Weights file or scripted:NAME (e.g. scripted:load-feedback)")
+        ->required();
+    cmd->add_option("--env", o->env, "Environment E1..E5")->capture_default_str();
+    cmd->add_option("--n", o->n, "Number of robots")->capture_default_str();
+    cmd->add_option("--runs", o->runs, "Number of runs (scene seeds seed .. seed+runs-1)")
+        ->capture_default_str();
+    cmd->add_option("--max-steps", o->max_steps, "Step limit per run")->capture_default_str();
+    cmd->add_option("--seed", o->seed, "First scene seed")->capture_default_str();
+    cmd->add_option("--jobs", o->jobs, "Worker threads (results do not depend on it)")
+        ->capture_default_str();
+    cmd->add_flag("--stochastic", o->stochastic,
+                  "Sample actions from the TanhNormal (seeded per run)");
+    cmd->add_flag("--no-stop", o->no_stop,
+                  "Run every episode to --max-steps instead of stopping at success");
+    add_format_option(cmd, &o->format);
+    on_run(cmd, action, [o]() {
+      const Env env = parse_env(o->env);
+      require(env != Env::kTable4, "--env must be one of E1..E5");
+      require(o->max_steps >= 1, "--max-steps must be at least 1");
+      std::unique_ptr<Controller> c = make_controller(o->policy, o->stochastic);
+      EpisodeSettings s;
+      s.max_steps = o->max_steps;
+      s.stop_at_success = !o->no_stop;
+      if (auto* a = dynamic_cast<ActorController*>(c.get())) s.physics = a->policy().meta.physics;
+      const EvaluationResult r = evaluate(env, o->n, o->runs, o->seed, *c, s, o->jobs);
+      if (o->format == Format::kJson) {
+        print_json(evaluation_json(r, *c, s));
+      } else {
+        std::cout << fmt::format(
+            "{} {} N={} runs={}: SR {:.2f}% MES {:.2f} mean return {:.3f} "
+            "collisions/episode {:.2f} ({:.2f} s)\n",
+            c->name(), env_name(env), o->n, r.runs, 100 * r.sr, r.mes, r.mean_return,
+            r.collisions_per_episode, r.wall_s);
+      }
+      return 0;
+    });
+  }
+}
 
 }  // namespace formbench::cli

@@ -1,1 +1,5 @@
-# Tests of formbench::policy are added here.
+# Tests of formbench::policy.
+formbench_add_test(policy_tests
+  safetensors_test.cc
+  actor_test.cc
+  LIBS formbench::policy)

@@ -1,0 +1,63 @@
+// formbench's non-learned reference policy (SPEC §5 "Scripted controllers"): a load-feedback
+// controller that reads exactly the paper's observation and nothing else. It infers the CoM in
+// its own frame from the observed relative positions and loads (with all loads l_j of robots
+// inside, sum_j l_j (p_j - CoM) = 0, so CoM - p_i = sum_j l_j dp_ij / sum_j l_j, paper Eq. 13-15),
+// enters the footprint along its footprint rays, keeps clear of obstacles and teammates with its
+// lidar and the relative positions, and, once the whole team is inside, drives the team centroid
+// onto the CoM, which makes the loads uniform (SPEC §2's equal-load fact).
+#pragma once
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include "formbench/policy/episode.h"
+
+namespace formbench::policy {
+
+// Gains of the load-feedback controller. The defaults are the values `formbench tune` found
+// (NLopt, derivative-free, on training seeds disjoint from the evaluation seeds); see
+// policy/README.md for the run that produced them.
+struct LoadFeedbackGains {
+  double k_com = 4.0;             // 1/s: velocity per metre of (CoM - team centroid), all inside
+  double k_enter = 1.0;           // m/s: speed toward the footprint while outside
+  double k_gather = 1.5;          // 1/s: pull toward the inferred CoM while teammates are outside
+  double boundary_margin = 0.04;  // m: keep this clearance (beyond r_a) from the footprint edge
+  double k_boundary = 20.0;       // 1/s: push per metre of margin violated
+  double sep_factor = 3.0;        // keep teammates sep_factor * r_a apart
+  double k_sep = 10.0;            // 1/s: push per metre of spacing violated
+  double k_obstacle = 3.0;        // m/s: lidar repulsion at zero distance (linear to 0 at range)
+  double k_turn = 4.0;            // 1/s: angular velocity per radian of heading error
+
+  static constexpr int kCount = 9;
+  std::array<double, kCount> to_array() const;
+  static LoadFeedbackGains from_array(const std::array<double, kCount>& a);
+  static const std::array<const char*, kCount>& names();
+  // Search box used by `formbench tune`.
+  static const std::array<double, kCount>& lower_bounds();
+  static const std::array<double, kCount>& upper_bounds();
+};
+
+class LoadFeedbackController : public Controller {
+ public:
+  explicit LoadFeedbackController(LoadFeedbackGains gains = {});
+  std::string name() const override { return "scripted:load-feedback"; }
+  const ObservationLayout& layout() const override { return layout_; }
+  std::unique_ptr<Controller> clone() const override;
+  void reset(const std::vector<std::uint64_t>& episode_seeds, int n) override;
+  void act(const float* obs, const std::vector<int>& slots, int n, int step,
+           float* actions) override;
+  const LoadFeedbackGains& gains() const { return gains_; }
+
+  // The action of one agent from its observation row (the paper layout for n agents).
+  Vec2 act_one(const float* obs, int n) const;
+
+ private:
+  LoadFeedbackGains gains_;
+  ObservationLayout layout_ = ObservationLayout::paper();
+};
+
+// Names accepted after "scripted:".
+std::vector<std::string> scripted_controller_names();
+
+}  // namespace formbench::policy

@@ -1,0 +1,157 @@
+#include "formbench/policy/scripted.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "formbench/lib/error.h"
+#include "formbench/lib/scene.h"
+
+namespace formbench::policy {
+
+std::array<double, LoadFeedbackGains::kCount> LoadFeedbackGains::to_array() const {
+  return {k_com,      k_enter, k_gather,   boundary_margin, k_boundary,
+          sep_factor, k_sep,   k_obstacle, k_turn};
+}
+
+LoadFeedbackGains LoadFeedbackGains::from_array(const std::array<double, kCount>& a) {
+  LoadFeedbackGains g;
+  g.k_com = a[0];
+  g.k_enter = a[1];
+  g.k_gather = a[2];
+  g.boundary_margin = a[3];
+  g.k_boundary = a[4];
+  g.sep_factor = a[5];
+  g.k_sep = a[6];
+  g.k_obstacle = a[7];
+  g.k_turn = a[8];
+  return g;
+}
+
+const std::array<const char*, LoadFeedbackGains::kCount>& LoadFeedbackGains::names() {
+  static const std::array<const char*, kCount> n = {"k_com",           "k_enter",    "k_gather",
+                                                    "boundary_margin", "k_boundary", "sep_factor",
+                                                    "k_sep",           "k_obstacle", "k_turn"};
+  return n;
+}
+const std::array<double, LoadFeedbackGains::kCount>& LoadFeedbackGains::lower_bounds() {
+  static const std::array<double, kCount> b = {0.2, 0.2, 0.0, 0.0, 0.0, 2.0, 0.0, 0.0, 0.5};
+  return b;
+}
+const std::array<double, LoadFeedbackGains::kCount>& LoadFeedbackGains::upper_bounds() {
+  static const std::array<double, kCount> b = {20.0, 1.0,   10.0, 0.15, 100.0,
+                                               8.0,  100.0, 10.0, 20.0};
+  return b;
+}
+
+LoadFeedbackController::LoadFeedbackController(LoadFeedbackGains gains) : gains_(gains) {}
+
+std::unique_ptr<Controller> LoadFeedbackController::clone() const {
+  return std::make_unique<LoadFeedbackController>(gains_);
+}
+
+void LoadFeedbackController::reset(const std::vector<std::uint64_t>&, int) {}
+
+void LoadFeedbackController::act(const float* obs, const std::vector<int>& slots, int n, int,
+                                 float* actions) {
+  const size_t dim = static_cast<size_t>(layout_.dimension(n));
+  const size_t rows = slots.size() * static_cast<size_t>(n);
+  for (size_t r = 0; r < rows; ++r) {
+    const Vec2 a = act_one(obs + r * dim, n);
+    actions[2 * r] = static_cast<float>(a.x);
+    actions[2 * r + 1] = static_cast<float>(a.y);
+  }
+}
+
+Vec2 LoadFeedbackController::act_one(const float* o, int n) const {
+  const LoadFeedbackGains& g = gains_;
+  constexpr int kRays = 12;
+  constexpr double kLidarRange = 0.35, kFootprintRange = 1.4;
+  // Paper layout: p (2), v (2), l (1), (dp, l) per other, 12 lidar, 12 footprint rays, S_load.
+  const int others = 5;
+  const int lidar = others + 3 * (n - 1);
+  const int rays = lidar + kRays;
+  const double ra = default_agent_radius(n);
+  const double l_self = o[4];
+  const auto ray_dir = [](int k) {
+    const double a = 2 * M_PI * k / kRays;
+    return Vec2{std::cos(a), std::sin(a)};
+  };
+
+  // Relative positions (local frame, i's own at the origin) and loads of the whole team.
+  std::vector<Vec2> dp(static_cast<size_t>(n));
+  std::vector<double> load(static_cast<size_t>(n));
+  load[0] = l_self;
+  for (int j = 1; j < n; ++j) {
+    const int c = others + 3 * (j - 1);
+    dp[static_cast<size_t>(j)] = {o[c], o[c + 1]};
+    load[static_cast<size_t>(j)] = o[c + 2];
+  }
+  int inside = 0;
+  double load_sum = 0;
+  Vec2 weighted, centroid, inside_centroid;
+  for (int j = 0; j < n; ++j) {
+    const double l = load[static_cast<size_t>(j)];
+    centroid += dp[static_cast<size_t>(j)] / n;
+    if (l != 0.0) {
+      ++inside;
+      load_sum += l;
+      weighted += dp[static_cast<size_t>(j)] * l;
+      inside_centroid += dp[static_cast<size_t>(j)];
+    }
+  }
+  const bool com_known = inside >= 3 && std::abs(load_sum) > 1e-6;
+  const Vec2 com = com_known ? weighted / load_sum : Vec2{};
+
+  Vec2 d;
+  if (l_self != 0.0) {
+    if (inside == n && com_known) {
+      d = (com - centroid) * g.k_com;  // drive the team centroid onto the CoM
+    } else if (com_known) {
+      d = com * g.k_gather;  // make room: gather around the CoM while others enter
+    }
+    // Keep off the footprint's edge (rays read the boundary distance in every direction).
+    const double margin = ra + g.boundary_margin;
+    for (int k = 0; k < kRays; ++k) {
+      const double f = o[rays + k];
+      if (f < margin) d -= ray_dir(k) * (g.k_boundary * (margin - f));
+    }
+  } else {
+    int best = -1;
+    for (int k = 0; k < kRays; ++k)
+      if (o[rays + k] < kFootprintRange && (best < 0 || o[rays + k] < o[rays + best])) best = k;
+    if (best >= 0) {
+      d = ray_dir(best) * g.k_enter;
+    } else if (inside > 0) {
+      const Vec2 c = inside_centroid / inside;
+      d = c * (g.k_enter / std::max(norm(c), 1e-9));
+    } else {
+      d = {g.k_enter, 0.0};  // nothing in sight: drive on and let the rays find the object
+    }
+    for (int k = 0; k < kRays; ++k) {
+      const double l = o[lidar + k];
+      if (l < kLidarRange) d -= ray_dir(k) * (g.k_obstacle * (kLidarRange - l) / kLidarRange);
+    }
+  }
+  // Keep clear of teammates.
+  const double sep = g.sep_factor * ra;
+  for (int j = 1; j < n; ++j) {
+    const Vec2 q = dp[static_cast<size_t>(j)];
+    const double dist = norm(q);
+    if (dist < sep && dist > 1e-9) d -= q * (g.k_sep * (sep - dist) / dist);
+  }
+
+  // Unicycle command: turn toward d (or away from it, driving backward, whichever is closer).
+  const double speed = norm(d);
+  if (speed < 1e-9) return {0.0, 0.0};
+  const double phi = std::atan2(d.y, d.x);
+  const double c = std::cos(phi);
+  double turn = phi;
+  if (c < 0) turn = std::remainder(phi - M_PI, 2 * M_PI);
+  const double v = std::clamp(std::min(speed, 1.0) * c, -1.0, 1.0);
+  const double w = std::clamp(g.k_turn * turn, -1.0, 1.0);
+  return {v, w};
+}
+
+std::vector<std::string> scripted_controller_names() { return {"load-feedback"}; }
+
+}  // namespace formbench::policy
