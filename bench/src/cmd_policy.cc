@@ -1,6 +1,7 @@
 // `formbench act`, `formbench eval` and `formbench tune` (SPEC §7): the policy runner's CLI.
 #include <iostream>
 #include <memory>
+#include <sstream>
 
 #include <fmt/core.h>
 
@@ -10,6 +11,7 @@
 #include "formbench/policy/episode.h"
 #include "formbench/policy/policy_file.h"
 #include "formbench/policy/scripted.h"
+#include "formbench/policy/tune.h"
 
 namespace formbench::cli {
 namespace {
@@ -118,6 +120,7 @@ void add_policy_commands(CLI::App& app, Action* action) {
       int n = 5, runs = 150, max_steps = 400, jobs = 1;
       std::uint64_t seed = 0;
       bool stochastic = false, no_stop = false;
+      std::string gains;
       Format format = Format::kText;
     };
     auto o = std::make_shared<Opts>();
@@ -144,6 +147,12 @@ void add_policy_commands(CLI::App& app, Action* action) {
       require(env != Env::kTable4, "--env must be one of E1..E5");
       require(o->max_steps >= 1, "--max-steps must be at least 1");
       std::unique_ptr<Controller> c = make_controller(o->policy, o->stochastic);
+      if (!o->gains.empty()) {
+        require(o->policy == "scripted:load-feedback",
+                "--gains applies to scripted:load-feedback only");
+        c = std::make_unique<LoadFeedbackController>(
+            gains_from_json(read_json_file(o->gains), o->gains));
+      }
       EpisodeSettings s;
       s.max_steps = o->max_steps;
       s.stop_at_success = !o->no_stop;
@@ -157,6 +166,85 @@ void add_policy_commands(CLI::App& app, Action* action) {
             "collisions/episode {:.2f} ({:.2f} s)\n",
             c->name(), env_name(env), o->n, r.runs, 100 * r.sr, r.mes, r.mean_return,
             r.collisions_per_episode, r.wall_s);
+      }
+      return 0;
+    });
+  }
+  {
+    struct Opts {
+      std::string envs = "E1,E3,E5", ns = "3,10,20", algorithm = "bobyqa", out, start;
+      int runs = 20, max_evals = 60, max_steps = 400, jobs = 1;
+      std::uint64_t seed = kTrainingSeedBase;
+      Format format = Format::kText;
+    };
+    auto o = std::make_shared<Opts>();
+    CLI::App* cmd = app.add_subcommand(
+        "tune", "Tune scripted:load-feedback's gains with NLopt on training seeds");
+    cmd->add_option("--envs", o->envs, "Training environments")->capture_default_str();
+    cmd->add_option("--n", o->ns, "Training team sizes")->capture_default_str();
+    cmd->add_option("--runs", o->runs, "Training episodes per (env, N)")->capture_default_str();
+    cmd->add_option("--seed", o->seed, "First training seed (>= 1000000, disjoint from evaluation)")
+        ->capture_default_str();
+    cmd->add_option("--max-evals", o->max_evals, "NLopt evaluation budget")->capture_default_str();
+    cmd->add_option("--max-steps", o->max_steps, "Step limit per episode")->capture_default_str();
+    cmd->add_option("--algorithm", o->algorithm, "bobyqa (NLOPT_LN_BOBYQA) or neldermead")
+        ->capture_default_str();
+    cmd->add_option("--start", o->start,
+                    "JSON file of starting gains (default: the built-in ones)");
+    cmd->add_option("--jobs", o->jobs, "Worker threads")->capture_default_str();
+    cmd->add_option("--out", o->out,
+                    "Write the tuned gains (and the run's record) to this JSON file");
+    add_format_option(cmd, &o->format);
+    on_run(cmd, action, [o]() {
+      TuneSettings s;
+      s.envs.clear();
+      std::stringstream es(o->envs), ns(o->ns);
+      for (std::string t; std::getline(es, t, ',');) s.envs.push_back(parse_env(t));
+      s.team_sizes.clear();
+      for (std::string t; std::getline(ns, t, ',');) {
+        try {
+          s.team_sizes.push_back(std::stoi(t));
+        } catch (const std::exception&) {
+          throw InputError("--n: '" + t + "' is not an integer");
+        }
+      }
+      for (Env e : s.envs) require(e != Env::kTable4, "--envs must be among E1..E5");
+      s.runs = o->runs;
+      s.seed = o->seed;
+      s.max_evaluations = o->max_evals;
+      s.algorithm = o->algorithm;
+      s.jobs = o->jobs;
+      s.episode.max_steps = o->max_steps;
+      const LoadFeedbackGains start = o->start.empty()
+                                          ? LoadFeedbackGains{}
+                                          : gains_from_json(read_json_file(o->start), o->start);
+      const TuneResult r =
+          tune_load_feedback(start, s, [](int k, double f, const LoadFeedbackGains& g) {
+            std::cerr << "tune: evaluation " << k << " score " << f << " "
+                      << gains_to_json(g).dump() << std::endl;
+          });
+      const nlohmann::json j = {{"gains", gains_to_json(r.best)},
+                                {"initial_gains", gains_to_json(r.initial)},
+                                {"best_score", r.best_score},
+                                {"initial_score", r.initial_score},
+                                {"train_mean_sr", r.best_sr},
+                                {"train_mean_mes", r.best_mes},
+                                {"evaluations", r.evaluations},
+                                {"nlopt_status", r.nlopt_status},
+                                {"algorithm", o->algorithm},
+                                {"envs", o->envs},
+                                {"n", o->ns},
+                                {"runs", o->runs},
+                                {"seed", o->seed}};
+      if (!o->out.empty()) write_file_atomically(o->out, j.dump(2) + "\n");
+      if (o->format == Format::kJson) {
+        print_json(j);
+      } else {
+        std::cout << fmt::format(
+                         "tuned in {} evaluations: score {:.4f} -> {:.4f} (training SR {:.1f}%, "
+                         "MES {:.1f})\n",
+                         r.evaluations, r.initial_score, r.best_score, 100 * r.best_sr, r.best_mes)
+                  << gains_to_json(r.best).dump(2) << "\n";
       }
       return 0;
     });

@@ -10,7 +10,7 @@ namespace formbench::policy {
 
 std::array<double, LoadFeedbackGains::kCount> LoadFeedbackGains::to_array() const {
   return {k_com,      k_enter, k_gather,   boundary_margin, k_boundary,
-          sep_factor, k_sep,   k_obstacle, k_turn};
+          sep_factor, k_sep,   k_obstacle, k_slide,         k_turn};
 }
 
 LoadFeedbackGains LoadFeedbackGains::from_array(const std::array<double, kCount>& a) {
@@ -23,23 +23,24 @@ LoadFeedbackGains LoadFeedbackGains::from_array(const std::array<double, kCount>
   g.sep_factor = a[5];
   g.k_sep = a[6];
   g.k_obstacle = a[7];
-  g.k_turn = a[8];
+  g.k_slide = a[8];
+  g.k_turn = a[9];
   return g;
 }
 
 const std::array<const char*, LoadFeedbackGains::kCount>& LoadFeedbackGains::names() {
-  static const std::array<const char*, kCount> n = {"k_com",           "k_enter",    "k_gather",
-                                                    "boundary_margin", "k_boundary", "sep_factor",
-                                                    "k_sep",           "k_obstacle", "k_turn"};
+  static const std::array<const char*, kCount> n = {
+      "k_com",      "k_enter", "k_gather",   "boundary_margin", "k_boundary",
+      "sep_factor", "k_sep",   "k_obstacle", "k_slide",         "k_turn"};
   return n;
 }
 const std::array<double, LoadFeedbackGains::kCount>& LoadFeedbackGains::lower_bounds() {
-  static const std::array<double, kCount> b = {0.2, 0.2, 0.0, 0.0, 0.0, 2.0, 0.0, 0.0, 0.5};
+  static const std::array<double, kCount> b = {0.2, 0.2, 0.0, 0.0, 0.0, 2.0, 0.0, 0.0, 0.0, 0.5};
   return b;
 }
 const std::array<double, LoadFeedbackGains::kCount>& LoadFeedbackGains::upper_bounds() {
   static const std::array<double, kCount> b = {20.0, 1.0,   10.0, 0.15, 100.0,
-                                               8.0,  100.0, 10.0, 20.0};
+                                               8.0,  100.0, 10.0, 10.0, 20.0};
   return b;
 }
 
@@ -49,20 +50,75 @@ std::unique_ptr<Controller> LoadFeedbackController::clone() const {
   return std::make_unique<LoadFeedbackController>(gains_);
 }
 
-void LoadFeedbackController::reset(const std::vector<std::uint64_t>&, int) {}
+void LoadFeedbackController::reset(const std::vector<std::uint64_t>& episode_seeds, int n) {
+  memory_.assign(episode_seeds.size() * static_cast<size_t>(n), Memory{});
+}
 
 void LoadFeedbackController::act(const float* obs, const std::vector<int>& slots, int n, int,
                                  float* actions) {
   const size_t dim = static_cast<size_t>(layout_.dimension(n));
-  const size_t rows = slots.size() * static_cast<size_t>(n);
-  for (size_t r = 0; r < rows; ++r) {
-    const Vec2 a = act_one(obs + r * dim, n);
-    actions[2 * r] = static_cast<float>(a.x);
-    actions[2 * r + 1] = static_cast<float>(a.y);
+  for (size_t s = 0; s < slots.size(); ++s) {
+    for (int i = 0; i < n; ++i) {
+      const size_t r = s * static_cast<size_t>(n) + static_cast<size_t>(i);
+      const float* o = obs + r * dim;
+      const size_t m =
+          static_cast<size_t>(slots[s]) * static_cast<size_t>(n) + static_cast<size_t>(i);
+      Memory* mem = m < memory_.size() ? &memory_[m] : nullptr;
+      // Heading from two consecutive observations: VMAS moves p by v dt with the new velocity,
+      // so the world displacement and the observed local velocity differ by the rotation.
+      const Vec2 p{o[0], o[1]}, v_local{o[2], o[3]};
+      double heading = 0;
+      const double* known = nullptr;
+      if (mem && mem->has_prev) {
+        const Vec2 dp = p - mem->prev_pos;
+        if (norm(dp) > 1e-4 && norm(v_local) > 1e-3 && std::abs(p.x) < 0.999 &&
+            std::abs(p.y) < 0.999) {
+          heading = std::atan2(dp.y, dp.x) - std::atan2(v_local.y, v_local.x);
+          mem->heading = heading;
+          mem->has_heading = true;
+        } else if (mem->has_heading) {
+          mem->heading += mem->last_omega * 0.1;  // dead reckoning with the commanded turn rate
+        }
+        if (mem->has_heading) {
+          heading = mem->heading;
+          known = &heading;
+        }
+      }
+      const Vec2 a = act_one(o, n, known);
+      if (mem) {
+        mem->prev_pos = p;
+        mem->has_prev = true;
+        mem->last_omega = a.y;
+      }
+      actions[2 * r] = static_cast<float>(a.x);
+      actions[2 * r + 1] = static_cast<float>(a.y);
+    }
   }
 }
 
-Vec2 LoadFeedbackController::act_one(const float* o, int n) const {
+namespace {
+
+// True when a lidar reading along ray k is explained by a teammate (a disc of radius ra at a
+// known relative position), so that only obstacles repel an entering robot.
+bool is_teammate_hit(const std::vector<Vec2>& dp, double ra, int k, double reading) {
+  const double a = 2 * M_PI * k / 12;
+  const Vec2 dir{std::cos(a), std::sin(a)};
+  for (size_t j = 1; j < dp.size(); ++j) {
+    const double along = dot(dp[j], dir);
+    const double off = std::abs(cross(dir, dp[j]));
+    if (along <= 0 || off > ra + 1e-3) continue;
+    const double half_chord = std::sqrt(std::max(0.0, ra * ra - off * off));
+    const double hit = along - half_chord;
+    if (std::abs(hit - reading) < 2e-3) return true;
+    // From inside an overlapping teammate the ray reads 0 or the far side of its disc.
+    if (hit < 0 && reading <= along + half_chord + 2e-3) return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+Vec2 LoadFeedbackController::act_one(const float* o, int n, const double* heading) const {
   const LoadFeedbackGains& g = gains_;
   constexpr int kRays = 12;
   constexpr double kLidarRange = 0.35, kFootprintRange = 1.4;
@@ -72,6 +128,7 @@ Vec2 LoadFeedbackController::act_one(const float* o, int n) const {
   const int rays = lidar + kRays;
   const double ra = default_agent_radius(n);
   const double l_self = o[4];
+  const Vec2 self_pos{o[0], o[1]};
   const auto ray_dir = [](int k) {
     const double a = 2 * M_PI * k / kRays;
     return Vec2{std::cos(a), std::sin(a)};
@@ -124,12 +181,29 @@ Vec2 LoadFeedbackController::act_one(const float* o, int n) const {
     } else if (inside > 0) {
       const Vec2 c = inside_centroid / inside;
       d = c * (g.k_enter / std::max(norm(c), 1e-9));
+    } else if (heading) {
+      // Nothing in sight: head for the arena's centre, around which objects are placed.
+      d = rotate(-self_pos, -*heading);
+      d = d * (g.k_enter / std::max(norm(d), 1e-9));
     } else {
-      d = {g.k_enter, 0.0};  // nothing in sight: drive on and let the rays find the object
+      // Heading unknown (first step, or pressed into the arena's edge): drive on a curve,
+      // which frees the robot and reveals its heading at the next step.
+      d = {g.k_enter, 0.0};
     }
+    // Obstacles push back and, so that a robot does not stall in front of one, deflect it
+    // sideways along the obstacle (to the side its goal lies on, left when straight ahead).
+    const Vec2 goal = d;
+    Vec2 push;
     for (int k = 0; k < kRays; ++k) {
       const double l = o[lidar + k];
-      if (l < kLidarRange) d -= ray_dir(k) * (g.k_obstacle * (kLidarRange - l) / kLidarRange);
+      if (l >= kLidarRange || is_teammate_hit(dp, ra, k, l)) continue;
+      push += ray_dir(k) * ((kLidarRange - l) / kLidarRange);
+    }
+    const double p_norm = norm(push);
+    if (p_norm > 1e-9) {
+      Vec2 side{-push.y / p_norm, push.x / p_norm};
+      if (dot(side, goal) < -1e-9) side = -side;
+      d += side * (g.k_slide * p_norm) - push * g.k_obstacle;
     }
   }
   // Keep clear of teammates.
@@ -150,6 +224,31 @@ Vec2 LoadFeedbackController::act_one(const float* o, int n) const {
   const double v = std::clamp(std::min(speed, 1.0) * c, -1.0, 1.0);
   const double w = std::clamp(g.k_turn * turn, -1.0, 1.0);
   return {v, w};
+}
+
+nlohmann::json gains_to_json(const LoadFeedbackGains& g) {
+  nlohmann::json j = nlohmann::json::object();
+  const auto a = g.to_array();
+  for (int i = 0; i < LoadFeedbackGains::kCount; ++i)
+    j[LoadFeedbackGains::names()[static_cast<size_t>(i)]] = a[static_cast<size_t>(i)];
+  return j;
+}
+
+LoadFeedbackGains gains_from_json(const nlohmann::json& j, const std::string& source) {
+  require(j.is_object(), source + ": gains must be a JSON object");
+  const nlohmann::json& g = j.contains("gains") ? j["gains"] : j;
+  require(g.is_object(), source + ": gains must be a JSON object");
+  auto a = LoadFeedbackGains{}.to_array();
+  for (auto it = g.begin(); it != g.end(); ++it) {
+    int idx = -1;
+    for (int i = 0; i < LoadFeedbackGains::kCount; ++i)
+      if (it.key() == LoadFeedbackGains::names()[static_cast<size_t>(i)]) idx = i;
+    require(idx >= 0, source + ": unknown gain '" + it.key() + "'");
+    require(it.value().is_number() && std::isfinite(it.value().get<double>()),
+            source + ": gain '" + it.key() + "' must be a finite number");
+    a[static_cast<size_t>(idx)] = it.value().get<double>();
+  }
+  return LoadFeedbackGains::from_array(a);
 }
 
 std::vector<std::string> scripted_controller_names() { return {"load-feedback"}; }

@@ -1,5 +1,9 @@
-# Tests of formbench::policy.
+# Tests of formbench::policy (the CLI tests run build/bin/formbench; the exporter test runs
+# /usr/bin/python3 with Debian's python3-torch and skips, saying why, when torch is missing).
 formbench_add_test(policy_tests
   safetensors_test.cc
   actor_test.cc
+  world_test.cc
+  observation_test.cc
+  episode_test.cc
   LIBS formbench::policy)

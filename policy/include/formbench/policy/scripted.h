@@ -27,9 +27,10 @@ struct LoadFeedbackGains {
   double sep_factor = 3.0;        // keep teammates sep_factor * r_a apart
   double k_sep = 10.0;            // 1/s: push per metre of spacing violated
   double k_obstacle = 3.0;        // m/s: lidar repulsion at zero distance (linear to 0 at range)
+  double k_slide = 2.0;           // m/s: sideways deflection along an obstacle at zero distance
   double k_turn = 4.0;            // 1/s: angular velocity per radian of heading error
 
-  static constexpr int kCount = 9;
+  static constexpr int kCount = 10;
   std::array<double, kCount> to_array() const;
   static LoadFeedbackGains from_array(const std::array<double, kCount>& a);
   static const std::array<const char*, kCount>& names();
@@ -49,13 +50,29 @@ class LoadFeedbackController : public Controller {
            float* actions) override;
   const LoadFeedbackGains& gains() const { return gains_; }
 
-  // The action of one agent from its observation row (the paper layout for n agents).
-  Vec2 act_one(const float* obs, int n) const;
+  // The action of one agent from its observation row (the paper layout for n agents). heading,
+  // when given, is the agent's heading as estimated from its previous observations (used only
+  // to head for the arena's centre when nothing is in sight).
+  Vec2 act_one(const float* obs, int n, const double* heading = nullptr) const;
 
  private:
+  // Per-agent memory of the previous observation, enough to recover the heading.
+  struct Memory {
+    Vec2 prev_pos;
+    bool has_prev = false;
+    double heading = 0;
+    bool has_heading = false;
+    double last_omega = 0;
+  };
   LoadFeedbackGains gains_;
+  std::vector<Memory> memory_;
   ObservationLayout layout_ = ObservationLayout::paper();
 };
+
+// Gains as {"k_com": .., ...} and back (missing keys keep their defaults; unknown keys or
+// non-finite values throw InputError naming source).
+nlohmann::json gains_to_json(const LoadFeedbackGains& g);
+LoadFeedbackGains gains_from_json(const nlohmann::json& j, const std::string& source);
 
 // Names accepted after "scripted:".
 std::vector<std::string> scripted_controller_names();

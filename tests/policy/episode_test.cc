@@ -1,0 +1,115 @@
+// Episodes and evaluations: determinism for any job count, the success protocol, the CLI.
+#include "formbench/policy/episode.h"
+
+#include <gtest/gtest.h>
+
+#include "formbench/lib/error.h"
+#include "formbench/policy/scripted.h"
+#include "test_helpers.h"
+
+namespace formbench::policy {
+namespace {
+
+using test_helpers::CommandResult;
+using test_helpers::fixture_path_for_test;
+using test_helpers::run_command_for_test;
+
+TEST(Evaluate, TrajectoryHashesAreTheSameForOneAndTwoJobs) {
+  const std::unique_ptr<Controller> actor =
+      make_controller(fixture_path_for_test("actor_2x16_tanh_n3.safetensors"), true);
+  const LoadFeedbackController scripted;
+  EpisodeSettings s;
+  s.max_steps = 60;
+  s.batch_envs = 3;
+  for (const Controller* c :
+       {static_cast<const Controller*>(actor.get()), static_cast<const Controller*>(&scripted)}) {
+    const EvaluationResult a = evaluate(Env::kE3, 3, 8, 11, *c, s, 1);
+    const EvaluationResult b = evaluate(Env::kE3, 3, 8, 11, *c, s, 2);
+    ASSERT_EQ(a.episodes.size(), 8u);
+    for (size_t k = 0; k < 8; ++k) {
+      EXPECT_EQ(a.episodes[k].trajectory_hash, b.episodes[k].trajectory_hash)
+          << c->name() << " run " << k;
+      EXPECT_EQ(a.episodes[k].seed, 11 + k);
+    }
+    EXPECT_EQ(a.sr, b.sr);
+    EXPECT_EQ(a.mean_return, b.mean_return);
+  }
+}
+
+TEST(Evaluate, SuccessStepIsTheFirstStepWhereTheLoadCriterionHolds) {
+  const LoadFeedbackController c;
+  EpisodeSettings s;
+  s.max_steps = 400;
+  s.record_trajectory = true;
+  const EvaluationResult r = evaluate(Env::kE1, 5, 10, 0, c, s, 2);
+  int successes = 0;
+  for (const EpisodeResult& e : r.episodes) {
+    const Scene sc = generate_scene(Env::kE1, 5, e.seed);
+    ASSERT_EQ(e.trajectory.size(), static_cast<size_t>(e.steps) + 1);
+    // Independent check with lib's load model over the recorded trajectory.
+    int first = -1;
+    for (size_t t = 1; t < e.trajectory.size() && first < 0; ++t)
+      if (evaluate_loads(sc.footprint, sc.com, e.trajectory[t]).success)
+        first = static_cast<int>(t);
+    EXPECT_EQ(first, e.success_step) << "seed " << e.seed;
+    if (e.success) {
+      ++successes;
+      EXPECT_EQ(e.steps, e.success_step);  // stop at success
+      EXPECT_TRUE(e.final_loads.success);
+    }
+  }
+  EXPECT_NEAR(r.sr, successes / 10.0, 1e-12);
+  // The scripted reference policy solves a fair share of simple scenes.
+  EXPECT_GE(successes, 2);
+}
+
+TEST(Evaluate, RejectsAPolicyBuiltForAnotherTeamSize) {
+  const std::unique_ptr<Controller> actor =
+      make_controller(fixture_path_for_test("actor_2x16_tanh_n3.safetensors"));
+  EXPECT_THROW(evaluate(Env::kE1, 5, 2, 0, *actor, EpisodeSettings{}, 1), InputError);
+  EXPECT_THROW(make_controller("scripted:nope"), InputError);
+}
+
+TEST(EvalCli, JsonReportIsIdenticalForOneAndTwoJobs) {
+  const std::string base =
+      std::string(FORMBENCH_BINARY) +
+      " eval --policy scripted:load-feedback --env E2 --n 5 --runs 6 --max-steps 80 --format json";
+  const CommandResult a = run_command_for_test(base + " --jobs 1");
+  const CommandResult b = run_command_for_test(base + " --jobs 2");
+  ASSERT_EQ(a.exit_code, 0) << a.err;
+  ASSERT_EQ(b.exit_code, 0) << b.err;
+  nlohmann::json ja = nlohmann::json::parse(a.out), jb = nlohmann::json::parse(b.out);
+  for (const char* k : {"sr", "mes", "runs", "mean_return", "collisions_per_episode", "episodes"})
+    ASSERT_TRUE(ja.contains(k)) << k;
+  EXPECT_EQ(ja["runs"], 6);
+  ja.erase("wall_s");
+  jb.erase("wall_s");
+  EXPECT_EQ(ja, jb);
+  EXPECT_EQ(ja["episodes"][0]["final_positions"].size(), 5u);
+}
+
+TEST(EvalCli, BadInputExitsWith2) {
+  CommandResult r = run_command_for_test(std::string(FORMBENCH_BINARY) +
+                                         " eval --policy scripted:load-feedback --env E9 --n 3");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("unknown environment"), std::string::npos) << r.err;
+  r = run_command_for_test(std::string(FORMBENCH_BINARY) +
+                           " eval --policy /nonexistent.safetensors --env E1 --n 3");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("/nonexistent.safetensors: cannot open file"), std::string::npos) << r.err;
+  r = run_command_for_test(std::string(FORMBENCH_BINARY) + " eval --policy " +
+                           fixture_path_for_test("actor_2x16_tanh_n3.safetensors") +
+                           " --env E1 --n 4 --runs 1");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("N = 3"), std::string::npos) << r.err;
+}
+
+TEST(TuneCli, RefusesEvaluationSeeds) {
+  const CommandResult r =
+      run_command_for_test(std::string(FORMBENCH_BINARY) + " tune --seed 0 --runs 1 --max-evals 1");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("disjoint from evaluation seeds"), std::string::npos) << r.err;
+}
+
+}  // namespace
+}  // namespace formbench::policy
