@@ -54,6 +54,27 @@ void LoadFeedbackController::reset(const std::vector<std::uint64_t>& episode_see
   memory_.assign(episode_seeds.size() * static_cast<size_t>(n), Memory{});
 }
 
+namespace {
+// The robot's motor model: VMAS's step and drag (PhysicsSettings defaults).
+constexpr double kDt = 0.1;
+constexpr double kDrag = 0.25;
+
+// The direction (local frame) of the closest footprint boundary point, refined between the rays
+// by fitting a parabola to the readings of the nearest ray and its two neighbours, so that it
+// turns smoothly with the robot instead of jumping by 30 degrees.
+Vec2 nearest_boundary_direction(const float* rays, int best) {
+  const int prev = (best + 11) % 12, next = (best + 1) % 12;
+  double offset = 0;
+  const double a = rays[prev], b = rays[best], c = rays[next];
+  const double curvature = a - 2 * b + c;
+  if (a < 1.4 - 1e-5 && c < 1.4 - 1e-5 && curvature > 1e-9)
+    offset = std::clamp(0.5 * (a - c) / curvature, -0.5, 0.5);
+  const double ang = 2 * M_PI * (best + offset) / 12;
+  return {std::cos(ang), std::sin(ang)};
+}
+
+}  // namespace
+
 void LoadFeedbackController::act(const float* obs, const std::vector<int>& slots, int n, int,
                                  float* actions) {
   const size_t dim = static_cast<size_t>(layout_.dimension(n));
@@ -77,18 +98,36 @@ void LoadFeedbackController::act(const float* obs, const std::vector<int>& slots
           mem->heading = heading;
           mem->has_heading = true;
         } else if (mem->has_heading) {
-          mem->heading += mem->last_omega * 0.1;  // dead reckoning with the commanded turn rate
+          // Odometry from the robot's own turn commands and its motor model (VMAS's DiffDrive
+          // sets omega_new = omega_cmd - drag * omega_old, and spheres feel no contact torque).
+          mem->heading += mem->ang_vel * kDt;
         }
         if (mem->has_heading) {
           heading = mem->heading;
           known = &heading;
         }
       }
-      const Vec2 a = act_one(o, n, known);
+      // Remember where the footprint was last seen (world frame): far away, the object can fall
+      // between two rays, and the robot should keep heading for it rather than for the centre.
+      const Vec2* target = nullptr;
+      if (mem && known) {
+        const int rays = 5 + 3 * (n - 1) + 12;
+        int best = -1;
+        for (int k = 0; k < 12; ++k)
+          if (o[rays + k] < 1.4 - 1e-5 && (best < 0 || o[rays + k] < o[rays + best])) best = k;
+        if (best >= 0) {
+          const Vec2 dir = rotate(nearest_boundary_direction(o + rays, best), heading);
+          // Aim a little past the boundary, so the robot ends up inside.
+          mem->target = p + dir * (o[rays + best] + 0.05);
+          mem->has_target = true;
+        }
+        if (mem->has_target) target = &mem->target;
+      }
+      const Vec2 a = act_one(o, n, known, target);
       if (mem) {
         mem->prev_pos = p;
         mem->has_prev = true;
-        mem->last_omega = a.y;
+        mem->ang_vel = std::clamp(a.y, -1.0, 1.0) - kDrag * mem->ang_vel;
       }
       actions[2 * r] = static_cast<float>(a.x);
       actions[2 * r + 1] = static_cast<float>(a.y);
@@ -118,7 +157,8 @@ bool is_teammate_hit(const std::vector<Vec2>& dp, double ra, int k, double readi
 
 }  // namespace
 
-Vec2 LoadFeedbackController::act_one(const float* o, int n, const double* heading) const {
+Vec2 LoadFeedbackController::act_one(const float* o, int n, const double* heading,
+                                     const Vec2* last_seen) const {
   const LoadFeedbackGains& g = gains_;
   constexpr int kRays = 12;
   constexpr double kLidarRange = 0.35, kFootprintRange = 1.4;
@@ -175,15 +215,22 @@ Vec2 LoadFeedbackController::act_one(const float* o, int n, const double* headin
   } else {
     int best = -1;
     for (int k = 0; k < kRays; ++k)
-      if (o[rays + k] < kFootprintRange && (best < 0 || o[rays + k] < o[rays + best])) best = k;
-    if (best >= 0) {
-      d = ray_dir(best) * g.k_enter;
+      if (o[rays + k] < kFootprintRange - 1e-5 && (best < 0 || o[rays + k] < o[rays + best]))
+        best = k;
+    if (heading && last_seen) {
+      // A world point (the nearest boundary hit, or where it was last seen) gives a direction
+      // that turns smoothly as the robot turns; a ray's own direction would jump by 30 degrees.
+      d = rotate(*last_seen - self_pos, -*heading);
+      d = d * (g.k_enter / std::max(norm(d), 1e-9));
+    } else if (best >= 0) {
+      d = nearest_boundary_direction(o + rays, best) * g.k_enter;
     } else if (inside > 0) {
       const Vec2 c = inside_centroid / inside;
       d = c * (g.k_enter / std::max(norm(c), 1e-9));
     } else if (heading) {
-      // Nothing in sight: head for the arena's centre, around which objects are placed.
-      d = rotate(-self_pos, -*heading);
+      // Nothing in sight: head for where the footprint was last seen, else for the arena's
+      // centre, around which objects are placed.
+      d = rotate((last_seen ? *last_seen : Vec2{}) - self_pos, -*heading);
       d = d * (g.k_enter / std::max(norm(d), 1e-9));
     } else {
       // Heading unknown (first step, or pressed into the arena's edge): drive on a curve,
@@ -196,7 +243,7 @@ Vec2 LoadFeedbackController::act_one(const float* o, int n, const double* headin
     Vec2 push;
     for (int k = 0; k < kRays; ++k) {
       const double l = o[lidar + k];
-      if (l >= kLidarRange || is_teammate_hit(dp, ra, k, l)) continue;
+      if (l >= kLidarRange - 1e-5 || is_teammate_hit(dp, ra, k, l)) continue;
       push += ray_dir(k) * ((kLidarRange - l) / kLidarRange);
     }
     const double p_norm = norm(push);
@@ -220,8 +267,11 @@ Vec2 LoadFeedbackController::act_one(const float* o, int n, const double* headin
   const double phi = std::atan2(d.y, d.x);
   const double c = std::cos(phi);
   double turn = phi;
-  if (c < 0) turn = std::remainder(phi - M_PI, 2 * M_PI);
-  const double v = std::clamp(std::min(speed, 1.0) * c, -1.0, 1.0);
+  // Drive backward only for goals clearly behind: the margin keeps goals abeam (ties at exactly
+  // +-90 degrees) from flipping between forward and backward from one step to the next.
+  const bool backward = c < -0.25;
+  if (backward) turn = std::remainder(phi - M_PI, 2 * M_PI);
+  const double v = std::clamp(std::min(speed, 1.0) * (backward ? c : std::max(c, 0.0)), -1.0, 1.0);
   const double w = std::clamp(g.k_turn * turn, -1.0, 1.0);
   return {v, w};
 }

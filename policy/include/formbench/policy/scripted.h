@@ -53,7 +53,10 @@ class LoadFeedbackController : public Controller {
   // The action of one agent from its observation row (the paper layout for n agents). heading,
   // when given, is the agent's heading as estimated from its previous observations (used only
   // to head for the arena's centre when nothing is in sight).
-  Vec2 act_one(const float* obs, int n, const double* heading = nullptr) const;
+  // last_seen, when given, is the world point where the footprint was last seen; the robot
+  // heads for it when no footprint ray hits.
+  Vec2 act_one(const float* obs, int n, const double* heading = nullptr,
+               const Vec2* last_seen = nullptr) const;
 
  private:
   // Per-agent memory of the previous observation, enough to recover the heading.
@@ -62,7 +65,9 @@ class LoadFeedbackController : public Controller {
     bool has_prev = false;
     double heading = 0;
     bool has_heading = false;
-    double last_omega = 0;
+    double ang_vel = 0;  // predicted angular velocity (odometry)
+    Vec2 target;
+    bool has_target = false;
   };
   LoadFeedbackGains gains_;
   std::vector<Memory> memory_;
