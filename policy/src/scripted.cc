@@ -58,6 +58,8 @@ namespace {
 // The robot's motor model: VMAS's step and drag (PhysicsSettings defaults).
 constexpr double kDt = 0.1;
 constexpr double kDrag = 0.25;
+// Per-step decay of the held obstacle push.
+constexpr double kPushHold = 0.8;
 
 // The direction (local frame) of the closest footprint boundary point, refined between the rays
 // by fitting a parabola to the readings of the nearest ray and its two neighbours, so that it
@@ -123,7 +125,7 @@ void LoadFeedbackController::act(const float* obs, const std::vector<int>& slots
         }
         if (mem->has_target) target = &mem->target;
       }
-      const Vec2 a = act_one(o, n, known, target);
+      const Vec2 a = act_one(o, n, known, target, mem ? &mem->held_push : nullptr);
       if (mem) {
         mem->prev_pos = p;
         mem->has_prev = true;
@@ -158,7 +160,7 @@ bool is_teammate_hit(const std::vector<Vec2>& dp, double ra, int k, double readi
 }  // namespace
 
 Vec2 LoadFeedbackController::act_one(const float* o, int n, const double* heading,
-                                     const Vec2* last_seen) const {
+                                     const Vec2* last_seen, Vec2* held_push) const {
   const LoadFeedbackGains& g = gains_;
   constexpr int kRays = 12;
   constexpr double kLidarRange = 0.35, kFootprintRange = 1.4;
@@ -245,6 +247,13 @@ Vec2 LoadFeedbackController::act_one(const float* o, int n, const double* headin
       const double l = o[lidar + k];
       if (l >= kLidarRange - 1e-5 || is_teammate_hit(dp, ra, k, l)) continue;
       push += ray_dir(k) * ((kLidarRange - l) / kLidarRange);
+    }
+    // Small obstacles fall between rays as the robot turns; holding the strongest recent push
+    // (in the world frame, decaying) keeps the avoidance from switching on and off every step.
+    if (heading && held_push) {
+      const Vec2 world = rotate(push, *heading);
+      *held_push = norm(world) >= kPushHold * norm(*held_push) ? world : *held_push * kPushHold;
+      push = rotate(*held_push, -*heading);
     }
     const double p_norm = norm(push);
     if (p_norm > 1e-9) {

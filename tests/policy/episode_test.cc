@@ -5,6 +5,7 @@
 
 #include "formbench/lib/error.h"
 #include "formbench/policy/scripted.h"
+#include "formbench/policy/tune.h"
 #include "test_helpers.h"
 
 namespace formbench::policy {
@@ -60,7 +61,7 @@ TEST(Evaluate, SuccessStepIsTheFirstStepWhereTheLoadCriterionHolds) {
   }
   EXPECT_NEAR(r.sr, successes / 10.0, 1e-12);
   // The scripted reference policy solves a fair share of simple scenes.
-  EXPECT_GE(successes, 2);
+  EXPECT_GE(successes, 7);
 }
 
 TEST(Evaluate, RejectsAPolicyBuiltForAnotherTeamSize) {
@@ -102,6 +103,28 @@ TEST(EvalCli, BadInputExitsWith2) {
                            " --env E1 --n 4 --runs 1");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("N = 3"), std::string::npos) << r.err;
+}
+
+TEST(Tune, NloptImprovesOrKeepsTheTrainingScoreWithinItsBudget) {
+  TuneSettings s;
+  s.envs = {Env::kE1};
+  s.team_sizes = {3};
+  s.runs = 2;
+  s.max_evaluations = 4;
+  s.episode.max_steps = 60;
+  int calls = 0;
+  const TuneResult r = tune_load_feedback(LoadFeedbackGains{}, s,
+                                          [&](int, double, const LoadFeedbackGains&) { ++calls; });
+  EXPECT_EQ(r.evaluations, 4);
+  EXPECT_EQ(calls, 4);
+  EXPECT_LE(r.best_score, r.initial_score);
+  // The reported best is reproducible: its score recomputed from scratch is the same.
+  EXPECT_DOUBLE_EQ(training_score(r.best, s, nullptr, nullptr), r.best_score);
+  for (int i = 0; i < LoadFeedbackGains::kCount; ++i) {
+    const size_t k = static_cast<size_t>(i);
+    EXPECT_GE(r.best.to_array()[k], LoadFeedbackGains::lower_bounds()[k] - 1e-12);
+    EXPECT_LE(r.best.to_array()[k], LoadFeedbackGains::upper_bounds()[k] + 1e-12);
+  }
 }
 
 TEST(TuneCli, RefusesEvaluationSeeds) {

@@ -16,19 +16,25 @@
 namespace formbench::policy {
 
 // Gains of the load-feedback controller. The defaults are the values `formbench tune` found
-// (NLopt, derivative-free, on training seeds disjoint from the evaluation seeds); see
-// policy/README.md for the run that produced them.
+// (NLOPT_LN_BOBYQA, two rounds of 40 evaluations, E1/E3/E5 x N = 3/10/20 x 12 training scenes
+// from seed 1000000, disjoint from the evaluation seeds 0..149); the run's record is
+// policy/results/tune_load_feedback.json.
 struct LoadFeedbackGains {
-  double k_com = 4.0;             // 1/s: velocity per metre of (CoM - team centroid), all inside
-  double k_enter = 1.0;           // m/s: speed toward the footprint while outside
-  double k_gather = 1.5;          // 1/s: pull toward the inferred CoM while teammates are outside
-  double boundary_margin = 0.04;  // m: keep this clearance (beyond r_a) from the footprint edge
-  double k_boundary = 20.0;       // 1/s: push per metre of margin violated
-  double sep_factor = 3.0;        // keep teammates sep_factor * r_a apart
-  double k_sep = 10.0;            // 1/s: push per metre of spacing violated
-  double k_obstacle = 3.0;        // m/s: lidar repulsion at zero distance (linear to 0 at range)
-  double k_slide = 2.0;           // m/s: sideways deflection along an obstacle at zero distance
-  double k_turn = 4.0;            // 1/s: angular velocity per radian of heading error
+  double k_com =
+      3.1700000000000004;  // 1/s: velocity per metre of (CoM - team centroid), all inside
+  double k_enter = 0.8800000000000001;  // m/s: speed toward the footprint while outside
+  double k_gather =
+      1.6022653529015796;  // 1/s: pull toward the inferred CoM while teammates are outside
+  double boundary_margin =
+      0.040993974561320944;  // m: keep this clearance (beyond r_a) from the footprint edge
+  double k_boundary = 19.546956252084275;  // 1/s: push per metre of margin violated
+  double sep_factor = 2.1354443892767203;  // keep teammates sep_factor * r_a apart
+  double k_sep = 15.98834764726268;        // 1/s: push per metre of spacing violated
+  double k_obstacle =
+      2.1845212612638214;  // m/s: lidar repulsion at zero distance (linear to 0 at range)
+  double k_slide =
+      1.7854428796056303;  // m/s: sideways deflection along an obstacle at zero distance
+  double k_turn = 3.425;   // 1/s: angular velocity per radian of heading error
 
   static constexpr int kCount = 10;
   std::array<double, kCount> to_array() const;
@@ -55,8 +61,9 @@ class LoadFeedbackController : public Controller {
   // to head for the arena's centre when nothing is in sight).
   // last_seen, when given, is the world point where the footprint was last seen; the robot
   // heads for it when no footprint ray hits.
+  // held_push, when given, is the agent's held obstacle push (world frame), read and updated.
   Vec2 act_one(const float* obs, int n, const double* heading = nullptr,
-               const Vec2* last_seen = nullptr) const;
+               const Vec2* last_seen = nullptr, Vec2* held_push = nullptr) const;
 
  private:
   // Per-agent memory of the previous observation, enough to recover the heading.
@@ -68,6 +75,7 @@ class LoadFeedbackController : public Controller {
     double ang_vel = 0;  // predicted angular velocity (odometry)
     Vec2 target;
     bool has_target = false;
+    Vec2 held_push;
   };
   LoadFeedbackGains gains_;
   std::vector<Memory> memory_;
