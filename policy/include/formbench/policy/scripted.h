@@ -16,25 +16,30 @@
 namespace formbench::policy {
 
 // Gains of the load-feedback controller. The defaults are the values `formbench tune` found
-// (NLOPT_LN_BOBYQA, two rounds of 40 evaluations, E1/E3/E5 x N = 3/10/20 x 12 training scenes
-// from seed 1000000, disjoint from the evaluation seeds 0..149); the run's record is
-// policy/results/tune_load_feedback.json.
+// (NLOPT_LN_BOBYQA, rounds of 40, 40, 30 and 30 evaluations, each starting from the previous
+// round's best, on E1/E3/E5 x N = 3/10/20 x 12 training scenes from seed 1000000, disjoint from
+// the evaluation seeds 0..149); the record is policy/results/tune_load_feedback.json.
 struct LoadFeedbackGains {
-  double k_com =
-      3.1700000000000004;  // 1/s: velocity per metre of (CoM - team centroid), all inside
-  double k_enter = 0.8800000000000001;  // m/s: speed toward the footprint while outside
-  double k_gather =
-      1.6022653529015796;  // 1/s: pull toward the inferred CoM while teammates are outside
-  double boundary_margin =
-      0.040993974561320944;  // m: keep this clearance (beyond r_a) from the footprint edge
-  double k_boundary = 19.546956252084275;  // 1/s: push per metre of margin violated
-  double sep_factor = 2.1354443892767203;  // keep teammates sep_factor * r_a apart
-  double k_sep = 15.98834764726268;        // 1/s: push per metre of spacing violated
-  double k_obstacle =
-      2.1845212612638214;  // m/s: lidar repulsion at zero distance (linear to 0 at range)
-  double k_slide =
-      1.7854428796056303;  // m/s: sideways deflection along an obstacle at zero distance
-  double k_turn = 3.425;   // 1/s: angular velocity per radian of heading error
+  // 1/s: velocity per metre of (CoM - team centroid), all inside
+  double k_com = 3.1700000000000004;
+  // m/s: speed toward the footprint while outside
+  double k_enter = 1.0;
+  // 1/s: pull toward the inferred CoM while teammates are outside
+  double k_gather = 1.6022653529015796;
+  // m: clearance (beyond r_a) kept from the footprint edge
+  double boundary_margin = 0.018493974561320944;
+  // 1/s: push per metre of margin violated
+  double k_boundary = 19.546956252084275;
+  // teammates are kept sep_factor * r_a apart
+  double sep_factor = 2.9;
+  // 1/s: push per metre of spacing violated
+  double k_sep = 15.98834764726268;
+  // m/s: lidar repulsion at zero distance (linear to 0 at range)
+  double k_obstacle = 2.1845212612638214;
+  // m/s: sideways deflection along an obstacle at zero distance
+  double k_slide = 1.7854428796056303;
+  // 1/s: angular velocity per radian of heading error
+  double k_turn = 3.425;
 
   static constexpr int kCount = 10;
   std::array<double, kCount> to_array() const;
