@@ -60,6 +60,8 @@ constexpr double kDt = 0.1;
 constexpr double kDrag = 0.25;
 // Per-step decay of the held obstacle push.
 constexpr double kPushHold = 0.8;
+// Weight of the previous goal direction in the outside robots' smoothing.
+constexpr double kGoalSmoothing = 0.6;
 
 // The direction (local frame) of the closest footprint boundary point, refined between the rays
 // by fitting a parabola to the readings of the nearest ray and its two neighbours, so that it
@@ -125,7 +127,7 @@ void LoadFeedbackController::act(const float* obs, const std::vector<int>& slots
         }
         if (mem->has_target) target = &mem->target;
       }
-      const Vec2 a = act_one(o, n, known, target, mem ? &mem->held_push : nullptr);
+      const Vec2 a = act_one(o, n, known, target, mem ? mem->held : nullptr);
       if (mem) {
         mem->prev_pos = p;
         mem->has_prev = true;
@@ -261,6 +263,15 @@ Vec2 LoadFeedbackController::act_one(const float* o, int n, const double* headin
       if (dot(side, goal) < -1e-9) side = -side;
       d += side * (g.k_slide * p_norm) - push * g.k_obstacle;
     }
+  }
+  // Outside, smooth the goal direction over steps (world frame): the nearest footprint hit and
+  // the obstacle readings jump as rays sweep, and an unfiltered goal makes the robot rock back
+  // and forth in place.
+  if (l_self == 0.0 && heading && held_push) {
+    Vec2* filtered = held_push + 1;
+    const Vec2 world = rotate(d, *heading);
+    *filtered = *filtered * kGoalSmoothing + world * (1 - kGoalSmoothing);
+    d = rotate(*filtered, -*heading);
   }
   // Keep clear of teammates.
   const double sep = g.sep_factor * ra;

@@ -66,7 +66,8 @@ class LoadFeedbackController : public Controller {
   // to head for the arena's centre when nothing is in sight).
   // last_seen, when given, is the world point where the footprint was last seen; the robot
   // heads for it when no footprint ray hits.
-  // held_push, when given, is the agent's held obstacle push (world frame), read and updated.
+  // held_push, when given, points to the agent's held obstacle push and smoothed goal direction
+  // (world frame, two values), read and updated.
   Vec2 act_one(const float* obs, int n, const double* heading = nullptr,
                const Vec2* last_seen = nullptr, Vec2* held_push = nullptr) const;
 
@@ -80,7 +81,7 @@ class LoadFeedbackController : public Controller {
     double ang_vel = 0;  // predicted angular velocity (odometry)
     Vec2 target;
     bool has_target = false;
-    Vec2 held_push;
+    Vec2 held[2];  // held obstacle push and smoothed goal direction (world frame)
   };
   LoadFeedbackGains gains_;
   std::vector<Memory> memory_;
