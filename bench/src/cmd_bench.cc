@@ -20,6 +20,8 @@
 #include "formbench/lib/instance.h"
 #include "formbench/lib/svg.h"
 #include "formbench/milp/formation.h"
+#include "formbench/policy/episode.h"
+#include "formbench/policy/world.h"
 #include "store.h"
 
 namespace formbench::cli {
@@ -48,11 +50,47 @@ MethodRegistry cli_registry() {
         },
         json{{"module", "baselines"}, {"method", name}});
   }
-  // policy: reg.register_family("policy", [](const std::string& file) {...}); and "scripted".
-  reg.register_unavailable("policy:",
-                           "needs --policy rollouts from the policy module (not available yet)");
-  reg.register_unavailable("scripted:",
-                           "needs --policy rollouts from the policy module (not available yet)");
+  // Rollouts of the policy module: imported MAPPO actors ("policy:FILE") and scripted
+  // controllers ("scripted:NAME"), on the VMAS replica. A run ends at its first successful step
+  // (SPEC §5), whose formation is the one scored; run 0 keeps its trajectory for figures.
+  auto rollout_family = [](const std::string& prefix) {
+    return [prefix](const std::string& argument) {
+      const std::string spec = prefix == "scripted" ? "scripted:" + argument : argument;
+      std::shared_ptr<const policy::Controller> proto = policy::make_controller(spec);
+      const policy::EpisodeSettings defaults;
+      bench::Method m;
+      m.name = prefix + ":" + argument;
+      m.is_rollout = true;
+      m.description = {{"module", "policy"},
+                       {"controller", proto->name()},
+                       {"physics", policy::physics_to_json(defaults.physics)},
+                       {"observation_layout", proto->layout().to_json()},
+                       {"stop_at_success", defaults.stop_at_success}};
+      m.run = [proto](const bench::RunSpec& r, const Scene& scene) {
+        policy::EpisodeSettings settings;
+        settings.max_steps = r.max_steps;
+        settings.record_trajectory = r.run == 0;
+        std::unique_ptr<policy::Controller> controller = proto->clone();
+        const policy::EpisodeResult e = policy::run_episode(scene, *controller, settings);
+        bench::MethodOutcome out;
+        out.formation = e.final_positions;
+        out.rollout = true;
+        if (e.success_step >= 0) out.success_step = e.success_step;
+        out.steps = e.steps;
+        if (settings.record_trajectory) {
+          // Per robot, its position per step (the policy module records per step, per robot).
+          const size_t n = e.final_positions.size();
+          out.trajectory.assign(n, {});
+          for (const auto& step : e.trajectory)
+            for (size_t i = 0; i < n && i < step.size(); ++i) out.trajectory[i].push_back(step[i]);
+        }
+        return out;
+      };
+      return m;
+    };
+  };
+  reg.register_family("policy", rollout_family("policy"));
+  reg.register_family("scripted", rollout_family("scripted"));
   return reg;
 }
 

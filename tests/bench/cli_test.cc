@@ -245,7 +245,7 @@ TEST(BenchCli, PlainRefusalsExitTwo) {
   const std::string d = fresh_test_dir();
   std::string err;
   EXPECT_EQ(formbench("table3 --policy weights.st --out " + d + "/p", d, nullptr, &err), 2);
-  EXPECT_NE(err.find("not available yet"), std::string::npos) << err;
+  EXPECT_NE(err.find("weights.st: cannot open file"), std::string::npos) << err;
   EXPECT_FALSE(fs::exists(d + "/p"));  // no partial output
   EXPECT_EQ(formbench("table4 --methods nope --out " + d + "/u", d, nullptr, &err), 2);
   EXPECT_NE(err.find("unknown method 'nope'"), std::string::npos) << err;
