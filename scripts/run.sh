@@ -19,6 +19,4 @@ rm -rf "$out"
 "$bin" table4 --methods "$methods" --n 3,5,10,15,20 --runs "$runs" --seed 1 \
   --jobs "$(nproc 2>/dev/null || echo 2)" --out "$out"
 echo
-cat "$out/table.md"
-echo
 echo "Quick Table IV ($runs runs per cell) in $out/; scenes E1-E5 in results/scenes/."
