@@ -16,30 +16,30 @@
 namespace formbench::policy {
 
 // Gains of the load-feedback controller. The defaults are the values `formbench tune` found
-// (NLOPT_LN_BOBYQA, rounds of 40, 40, 30 and 30 evaluations, each starting from the previous
-// round's best, on E1/E3/E5 x N = 3/10/20 x 12 training scenes from seed 1000000, disjoint from
+// (NLOPT_LN_BOBYQA; the last two rounds of 30 evaluations each, the second starting from the
+// first's best, on E1/E3/E5 x N = 3/10/20 x 12 training scenes from seed 1000000, disjoint from
 // the evaluation seeds 0..149); the record is policy/results/tune_load_feedback.json.
 struct LoadFeedbackGains {
   // 1/s: velocity per metre of (CoM - team centroid), all inside
-  double k_com = 3.1700000000000004;
+  double k_com = 3.1707752426470055;
   // m/s: speed toward the footprint while outside
-  double k_enter = 1.0;
+  double k_enter = 0.9880345165499038;
   // 1/s: pull toward the inferred CoM while teammates are outside
-  double k_gather = 1.6022653529015796;
+  double k_gather = 1.602271829596361;
   // m: clearance (beyond r_a) kept from the footprint edge
-  double boundary_margin = 0.018493974561320944;
+  double boundary_margin = 0.022500314876681287;
   // 1/s: push per metre of margin violated
-  double k_boundary = 19.546956252084275;
+  double k_boundary = 19.557193827115672;
   // teammates are kept sep_factor * r_a apart
-  double sep_factor = 2.9;
+  double sep_factor = 2.90108646332833;
   // 1/s: push per metre of spacing violated
-  double k_sep = 15.98834764726268;
+  double k_sep = 16.0053693914648;
   // m/s: lidar repulsion at zero distance (linear to 0 at range)
-  double k_obstacle = 2.1845212612638214;
+  double k_obstacle = 0.300401069343085;
   // m/s: sideways deflection along an obstacle at zero distance
-  double k_slide = 1.7854428796056303;
+  double k_slide = 1.7772077369056827;
   // 1/s: angular velocity per radian of heading error
-  double k_turn = 3.425;
+  double k_turn = 3.410684513776825;
 
   static constexpr int kCount = 10;
   std::array<double, kCount> to_array() const;
