@@ -44,8 +44,10 @@ MlpActor random_actor(int in, int hidden, int layers, std::uint64_t seed) {
     l.in = width;
     l.out = k == layers ? 4 : hidden;
     const double bound = 1.0 / std::sqrt(static_cast<double>(width));
-    for (int i = 0; i < l.in * l.out; ++i) l.weight.push_back(static_cast<float>(rng.uniform(-bound, bound)));
-    for (int i = 0; i < l.out; ++i) l.bias.push_back(static_cast<float>(rng.uniform(-bound, bound)));
+    for (int i = 0; i < l.in * l.out; ++i)
+      l.weight.push_back(static_cast<float>(rng.uniform(-bound, bound)));
+    for (int i = 0; i < l.out; ++i)
+      l.bias.push_back(static_cast<float>(rng.uniform(-bound, bound)));
     width = l.out;
     ls.push_back(std::move(l));
   }
@@ -93,7 +95,9 @@ class ConstantController : public Controller {
  public:
   std::string name() const override { return "constant"; }
   const ObservationLayout& layout() const override { return layout_; }
-  std::unique_ptr<Controller> clone() const override { return std::make_unique<ConstantController>(); }
+  std::unique_ptr<Controller> clone() const override {
+    return std::make_unique<ConstantController>();
+  }
   void reset(const std::vector<std::uint64_t>&, int) override {}
   void act(const float*, const std::vector<int>& slots, int n, int, float* actions) override {
     for (size_t r = 0; r < slots.size() * static_cast<size_t>(n); ++r) {
@@ -124,8 +128,10 @@ int main(int argc, char** argv) {
   std::string csv;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    if (a == "--quick") quick = true;
-    else if (a == "--csv" && i + 1 < argc) csv = argv[++i];
+    if (a == "--quick")
+      quick = true;
+    else if (a == "--csv" && i + 1 < argc)
+      csv = argv[++i];
     else {
       std::cerr << "usage: formbench_policy_bench [--quick] [--csv FILE]\n";
       return 2;
@@ -140,8 +146,9 @@ int main(int argc, char** argv) {
 
   // PyTorch side by side, same shapes and one thread.
   const std::string script = std::string(FORMBENCH_SOURCE_DIR) + "/bench/policy_torch_bench.py";
-  const std::string cmd = "/usr/bin/python3 " + script + " --rows " + std::to_string(rows) + " --in " +
-                          std::to_string(in) + " --threads 1 --seconds " + std::to_string(t) + " 2>/dev/null";
+  const std::string cmd = "/usr/bin/python3 " + script + " --rows " + std::to_string(rows) +
+                          " --in " + std::to_string(in) + " --threads 1 --seconds " +
+                          std::to_string(t) + " 2>/dev/null";
   nlohmann::json torch = nlohmann::json::object();
   if (FILE* p = popen(cmd.c_str(), "r")) {
     std::string out;
@@ -155,9 +162,12 @@ int main(int argc, char** argv) {
       }
     }
   }
-  if (torch.empty()) std::printf("PyTorch benchmark unavailable (/usr/bin/python3 with torch needed)\n");
+  if (torch.empty())
+    std::printf("PyTorch benchmark unavailable (/usr/bin/python3 with torch needed)\n");
 
-  std::vector<std::string> lines = {"actor,hidden,rows,formbench_agent_steps_per_s,torch_agent_steps_per_s,ratio,share_of_gemm_peak"};
+  std::vector<std::string> lines = {
+      "actor,hidden,rows,formbench_agent_steps_per_s,torch_agent_steps_per_s,ratio,share_of_gemm_"
+      "peak"};
   for (int hidden : {512, 1024}) {
     const MlpActor a = random_actor(in, hidden, 3, 7);
     const double rate = actor_rate(a, rows, t);
@@ -169,11 +179,14 @@ int main(int argc, char** argv) {
                             {"ratio_vs_torch", trate > 0 ? rate / trate : 0.0},
                             {"gflops", gflops},
                             {"share_of_gemm_peak", gflops / peak}};
-    std::printf("actor %s, N=%d x %d envs (%d rows): formbench %.3g agent-steps/s (%.1f GFLOP/s, %.0f%% of peak)"
-                ", PyTorch %.3g agent-steps/s, ratio %.2f\n",
-                key.c_str(), n, envs, rows, rate, gflops, 100 * gflops / peak, trate, trate > 0 ? rate / trate : 0.0);
-    lines.push_back(fmt::format("{},{},{},{:.6g},{:.6g},{:.4f},{:.4f}", key, hidden, rows, rate, trate,
-                                trate > 0 ? rate / trate : 0.0, gflops / peak));
+    std::printf(
+        "actor %s, N=%d x %d envs (%d rows): formbench %.3g agent-steps/s (%.1f GFLOP/s, %.0f%% of "
+        "peak)"
+        ", PyTorch %.3g agent-steps/s, ratio %.2f\n",
+        key.c_str(), n, envs, rows, rate, gflops, 100 * gflops / peak, trate,
+        trate > 0 ? rate / trate : 0.0);
+    lines.push_back(fmt::format("{},{},{},{:.6g},{:.6g},{:.4f},{:.4f}", key, hidden, rows, rate,
+                                trate, trate > 0 ? rate / trate : 0.0, gflops / peak));
   }
 
   // Simulator alone.
@@ -192,16 +205,19 @@ int main(int argc, char** argv) {
     sim[std::to_string(nn)] = {{"sim_env_steps_per_s", steps_per_s},
                                {"actor_agent_steps_per_s_batch25", agent_rate},
                                {"table3_worst_case_s_one_core", cell}};
-    std::printf("E3 N=%2d: simulator %.0f env-steps/s, actor 3x%d %.3g agent-steps/s (25 envs in flight)"
-                "; Table III column worst case %.0f s on one core\n",
-                nn, steps_per_s, hidden, agent_rate, cell);
+    std::printf(
+        "E3 N=%2d: simulator %.0f env-steps/s, actor 3x%d %.3g agent-steps/s (25 envs in flight)"
+        "; Table III column worst case %.0f s on one core\n",
+        nn, steps_per_s, hidden, agent_rate, cell);
   }
   report["simulator_e3"] = sim;
   report["table3_projected_worst_case_s_one_core"] = projected;
   report["table3_projected_worst_case_s_two_jobs"] = projected / 2;
-  std::printf("Projected full Table III (5 N x 5 envs x 150 runs x 400 steps, no early stops): %.0f s on one core, "
-              "%.0f s with --jobs 2\n",
-              projected, projected / 2);
+  std::printf(
+      "Projected full Table III (5 N x 5 envs x 150 runs x 400 steps, no early stops): %.0f s on "
+      "one core, "
+      "%.0f s with --jobs 2\n",
+      projected, projected / 2);
   if (!csv.empty()) {
     std::ofstream out(csv);
     for (const std::string& l : lines) out << l << "\n";
