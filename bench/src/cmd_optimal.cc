@@ -96,8 +96,11 @@ void add_milp_commands(CLI::App& app, Action* action) {
       const Instance inst = read_instance(o->instance);
       milp::validate_settings(o->settings);
       o->settings.certify = !o->no_certify;
-      if (!o->export_lp.empty()) write_file_atomically(o->export_lp, milp::milp_as_lp(inst));
-      if (!o->export_mps.empty()) write_file_atomically(o->export_mps, milp::milp_as_mps(inst));
+      const int facets = static_cast<int>(o->settings.spacing_facets);
+      if (!o->export_lp.empty())
+        write_file_atomically(o->export_lp, milp::milp_as_lp(inst, facets));
+      if (!o->export_mps.empty())
+        write_file_atomically(o->export_mps, milp::milp_as_mps(inst, facets));
       const milp::FormationResult r = milp::closest_balanced_formation(inst, o->settings);
       if (!r.call_ok) throw InputError(o->instance + ": " + r.call_error);
       if (o->format == Format::kJson) {

@@ -12,7 +12,7 @@
 namespace formbench::milp {
 
 CbcResult solve_with_cbc(const Instance& instance, double time_limit_s,
-                         const std::string& extra_options) {
+                         const std::string& extra_options, int spacing_facets) {
   CbcResult res;
   char dir_template[] = "/tmp/formbench_cbc_XXXXXX";
   const char* dir = mkdtemp(dir_template);
@@ -23,7 +23,7 @@ CbcResult solve_with_cbc(const Instance& instance, double time_limit_s,
   const std::string mps = std::string(dir) + "/model.mps", sol = std::string(dir) + "/model.sol";
   {
     std::ofstream f(mps);
-    f << milp_as_mps(instance);
+    f << milp_as_mps(instance, spacing_facets);
   }
   std::ostringstream cmd;
   cmd << "cbc " << mps << " -ratioGap 0 -allowableGap 1e-9 -sec " << time_limit_s << " "

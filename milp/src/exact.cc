@@ -51,7 +51,7 @@ bool footprint_contains(const Footprint& f, const Q& px, const Q& py) {
 }
 
 std::string exact_violation(const Instance& inst, const std::vector<Q>& xs,
-                            const std::vector<Q>& ys) {
+                            const std::vector<Q>& ys, int k_facets) {
   const size_t n = inst.robots.size();
   if (xs.size() != n || ys.size() != n) return "wrong number of targets";
   Q sx = 0, sy = 0;
@@ -64,11 +64,20 @@ std::string exact_violation(const Instance& inst, const std::vector<Q>& xs,
   if (sx != Q(inst.com.x) * static_cast<long>(n) || sy != Q(inst.com.y) * static_cast<long>(n))
     return "the targets' centroid is not the CoM";
   const Q s(inst.spacing);
+  const std::vector<Vec2> normals = spacing_normals(k_facets);
   for (size_t i = 0; i < n; ++i)
-    for (size_t j = i + 1; j < n; ++j)
-      if (abs_q(xs[i] - xs[j]) < s && abs_q(ys[i] - ys[j]) < s)
+    for (size_t j = i + 1; j < n; ++j) {
+      bool apart = false;
+      if (k_facets == 4) {
+        apart = abs_q(xs[i] - xs[j]) >= s || abs_q(ys[i] - ys[j]) >= s;
+      } else {
+        for (const Vec2& nk : normals)
+          if (Q(nk.x) * (xs[i] - xs[j]) + Q(nk.y) * (ys[i] - ys[j]) >= s) apart = true;
+      }
+      if (!apart)
         return "targets " + std::to_string(i) + " and " + std::to_string(j) +
                " are closer than the spacing";
+    }
   return "";
 }
 
@@ -223,9 +232,16 @@ ExactSolution certify_incumbent(const Model& m, const Instance& inst,
   for (int i = 0; i < m.n; ++i)
     for (int j = i + 1; j < m.n; ++j) {
       if (pair_fixed[i * m.n + j]) continue;
-      const double w[4] = {q[i].x - q[j].x, q[j].x - q[i].x, q[i].y - q[j].y, q[j].y - q[i].y};
-      const int k = static_cast<int>(std::max_element(w, w + 4) - w);
-      if (w[k] - m.spacing < near) dec.push_back({Decision::kSpacing, i, j, k});
+      int k = 0;
+      double best_w = -HUGE_VAL;
+      for (int f = 0; f < static_cast<int>(m.facets.size()); ++f) {
+        const double w = dot(m.facets[f], q[i] - q[j]);
+        if (w > best_w) {
+          best_w = w;
+          k = f;
+        }
+      }
+      if (best_w - m.spacing < near) dec.push_back({Decision::kSpacing, i, j, k});
     }
   // The repair margin must exceed the LP's primal tolerance, or the LP may "satisfy" the
   // tightened constraint by violating it within tolerance.
@@ -260,7 +276,7 @@ ExactSolution certify_incumbent(const Model& m, const Instance& inst,
       xs[i] = Q(m.anchor[i].x) + xq[col_a(i, 0)] - xq[col_b(i, 0)];
       ys[i] = Q(m.anchor[i].y) + xq[col_a(i, 1)] - xq[col_b(i, 1)];
     }
-    if (!exact_violation(inst, xs, ys).empty()) continue;
+    if (!exact_violation(inst, xs, ys, static_cast<int>(m.facets.size())).empty()) continue;
     out.feasible = true;
     Q obj = 0;
     for (int i = 0; i < m.n; ++i) {
@@ -281,7 +297,8 @@ ExactSolution certify_incumbent(const Model& m, const Instance& inst,
 namespace formbench::milp {
 
 std::string exact_feasibility_violation(
-    const Instance& instance, const std::vector<std::pair<std::string, std::string>>& targets) {
+    const Instance& instance, const std::vector<std::pair<std::string, std::string>>& targets,
+    int spacing_facets) {
   auto parse = [](const std::string& s, mpq_class* q) {
     try {
       if (s.find('/') != std::string::npos || s.find_first_of(".eE") == std::string::npos) {
@@ -299,7 +316,8 @@ std::string exact_feasibility_violation(
   for (size_t i = 0; i < targets.size(); ++i)
     if (!parse(targets[i].first, &xs[i]) || !parse(targets[i].second, &ys[i]))
       return "target " + std::to_string(i) + " is not a number";
-  return detail::exact_violation(instance, xs, ys);
+  if (spacing_facets < 3) return "spacing_facets must be at least 3";
+  return detail::exact_violation(instance, xs, ys, spacing_facets);
 }
 
 }  // namespace formbench::milp

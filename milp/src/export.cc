@@ -42,8 +42,8 @@ struct BigM {
   }
 };
 
-BigM make_big_m(const Instance& inst) {
-  const detail::Model m = detail::make_model(inst);
+BigM make_big_m(const Instance& inst, int k_facets) {
+  const detail::Model m = detail::make_model(inst, k_facets);
   BigM b;
   const Box bb = m.bbox;
   std::vector<int> X(m.n), Y(m.n);
@@ -104,15 +104,14 @@ BigM make_big_m(const Instance& inst) {
     for (int j = i + 1; j < m.n; ++j) {
       const std::string sij = std::to_string(i) + "_" + std::to_string(j);
       BigM::Row any{"sep" + sij, {}, 'G', 1};
-      for (int d = 0; d < 4; ++d) {
+      for (int d = 0; d < static_cast<int>(m.facets.size()); ++d) {
+        const Vec2 nd = m.facets[d];
         const int w = b.add_var("w" + sij + "_" + std::to_string(d), 0, 1, true, 0);
         any.terms.push_back({w, 1});
-        const bool xdir = d < 2;
-        const double sign = d % 2 == 0 ? 1 : -1;
-        const double big = s + (xdir ? bb.width() : bb.height());
-        const int a = xdir ? X[i] : Y[i], c = xdir ? X[j] : Y[j];
+        // n . (q_i - q_j) >= s - M (1 - w), M = s + the largest -n . (q_i - q_j) over the box.
+        const double big = s + std::fabs(nd.x) * bb.width() + std::fabs(nd.y) * bb.height();
         b.rows.push_back({"s" + sij + "_" + std::to_string(d),
-                          {{a, sign}, {c, -sign}, {w, -big}},
+                          {{X[i], nd.x}, {X[j], -nd.x}, {Y[i], nd.y}, {Y[j], -nd.y}, {w, -big}},
                           'G',
                           s - big});
       }
@@ -138,8 +137,8 @@ void write_terms(std::ostringstream& o, const std::vector<std::pair<int, double>
 
 }  // namespace
 
-std::string milp_as_lp(const Instance& instance) {
-  const BigM b = make_big_m(instance);
+std::string milp_as_lp(const Instance& instance, int spacing_facets) {
+  const BigM b = make_big_m(instance, spacing_facets);
   std::ostringstream o;
   o << "\\ formbench: L1-closest balanced formation, big-M MILP (SPEC 3)\n";
   o << "Minimize\n obj: ";
@@ -163,8 +162,8 @@ std::string milp_as_lp(const Instance& instance) {
   return o.str();
 }
 
-std::string milp_as_mps(const Instance& instance) {
-  const BigM b = make_big_m(instance);
+std::string milp_as_mps(const Instance& instance, int spacing_facets) {
+  const BigM b = make_big_m(instance, spacing_facets);
   std::ostringstream o;
   o << "NAME formbench\nROWS\n N obj\n";
   for (const BigM::Row& r : b.rows) o << " " << r.sense << " " << r.name << "\n";

@@ -29,6 +29,9 @@ const std::vector<OptionInfo>& settings_table() {
        &Settings::absolute_gap},
       {"relative-gap", "stop when objective - bound <= this * |objective|", 0.0, 1.0, 0.0,
        &Settings::relative_gap},
+      {"spacing-facets",
+       "K of the K-facet spacing polygon (4: L-infinity; larger: Euclidean-safe), an integer", 3.0,
+       64.0, 4.0, &Settings::spacing_facets},
       {"feasibility-tolerance", "violation (metres) below which an LP point is accepted", 1e-12,
        1e-4, 1e-9, &Settings::feasibility_tolerance},
   };
@@ -42,6 +45,8 @@ void validate_settings(const Settings& s) {
             std::string("option --") + o.name + " must lie in [" + std::to_string(o.min_value) +
                 ", " + std::to_string(o.max_value) + "]");
   }
+  require(s.spacing_facets == std::floor(s.spacing_facets),
+          "option --spacing-facets must be an integer");
 }
 
 std::string status_name(SolveStatus s) {
@@ -62,8 +67,9 @@ std::string status_name(SolveStatus s) {
 
 namespace detail {
 
-Model make_model(const Instance& inst) {
+Model make_model(const Instance& inst, int k_facets) {
   Model m;
+  m.facets = spacing_normals(k_facets);
   m.n = static_cast<int>(inst.robots.size());
   m.spacing = inst.spacing;
   m.com = inst.com;
@@ -137,8 +143,7 @@ double region_violation(const detail::Region& r, Vec2 q) {
 
 bool decision_holds(const Model& m, const Decision& d, const std::vector<Vec2>& q, double tol) {
   if (d.kind == Decision::kRegion) return region_violation(m.regions[d.k], q[d.i]) <= tol;
-  const double w = d.k < 2 ? q[d.i].x - q[d.j].x : q[d.i].y - q[d.j].y;
-  return (d.k % 2 == 0 ? w : -w) >= m.spacing - tol;
+  return dot(m.facets[d.k], q[d.i] - q[d.j]) >= m.spacing - tol;
 }
 
 // The violation the branch-and-bound branches on, or none.
@@ -176,8 +181,9 @@ Branching find_violation(const Model& m, const std::vector<Decision>& dec,
   for (int i = 0; i < m.n; ++i)
     for (int j = i + 1; j < m.n; ++j) {
       if (pair_fixed[i * m.n + j]) continue;
-      const double v =
-          std::min(m.spacing - std::fabs(q[i].x - q[j].x), m.spacing - std::fabs(q[i].y - q[j].y));
+      double apart = -HUGE_VAL;
+      for (const Vec2& nk : m.facets) apart = std::max(apart, dot(nk, q[i] - q[j]));
+      const double v = m.spacing - apart;
       if (v <= tol) continue;
       ++b.count;
       if (b.i >= 0 && b.kind == Decision::kRegion) continue;
@@ -210,7 +216,7 @@ struct OpenNode {
 class BranchAndBound {
  public:
   BranchAndBound(const Instance& inst, const Settings& s) : inst_(inst), s_(s) {
-    model_ = detail::make_model(inst);
+    model_ = detail::make_model(inst, static_cast<int>(s.spacing_facets));
   }
 
   FormationResult run();
@@ -402,7 +408,8 @@ FormationResult BranchAndBound::run() {
       for (int k = 0; k < static_cast<int>(model_.regions.size()); ++k)
         children.push_back({Decision::kRegion, b.i, -1, k});
     } else {
-      for (int k = 0; k < 4; ++k) children.push_back({Decision::kSpacing, b.i, b.j, k});
+      for (int k = 0; k < static_cast<int>(model_.facets.size()); ++k)
+        children.push_back({Decision::kSpacing, b.i, b.j, k});
     }
     long best_child = -1;
     for (const Decision& c : children) {

@@ -26,14 +26,34 @@ struct Model {
   std::vector<Vec2> start;
   Box bbox;
   std::vector<Region> regions;
+  // Outward normals of the K-facet spacing polygon: pair (i, j) is apart along facet k when
+  // n_k . (q_i - q_j) >= s. K = 4 is L-infinity, in the order +x, -x, +y, -y.
+  std::vector<Vec2> facets;
   // The offset m of X = m + a - b: the start clamped into the bounding box (fixed per model).
   std::vector<Vec2> anchor;
 };
 
-Model make_model(const Instance& inst);
+// Unit normals of a regular K-gon (K >= 3): angle 2 pi k / K, components within 1e-15 of 0 or
+// +-1 snapped, so that axis-aligned facets are exact. K = 4 gives +x, -x, +y, -y.
+inline std::vector<Vec2> spacing_normals(int k_facets) {
+  if (k_facets == 4) return {{1, 0}, {-1, 0}, {0, 1}, {0, -1}};
+  std::vector<Vec2> n;
+  auto snap = [](double v) {
+    if (std::fabs(v) < 1e-15) return 0.0;
+    if (std::fabs(std::fabs(v) - 1) < 1e-15) return v > 0 ? 1.0 : -1.0;
+    return v;
+  };
+  for (int k = 0; k < k_facets; ++k) {
+    const double a = 2 * M_PI * k / k_facets;
+    n.push_back({snap(std::cos(a)), snap(std::sin(a))});
+  }
+  return n;
+}
 
-// A branching decision: robot i in region k, or pair (i, j) apart along direction k
-// (0: X_i - X_j >= s, 1: X_j - X_i >= s, 2: Y_i - Y_j >= s, 3: Y_j - Y_i >= s).
+Model make_model(const Instance& inst, int k_facets = 4);
+
+// A branching decision: robot i in region k, or pair (i, j) apart along facet k
+// (n_k . (q_i - q_j) >= s; for K = 4: X_i - X_j, X_j - X_i, Y_i - Y_j, Y_j - Y_i >= s).
 struct Decision {
   enum Kind : int { kRegion, kSpacing } kind;
   int i, j, k;
@@ -147,17 +167,27 @@ LpData<T> build_lp(const Model& m, const std::vector<Decision>& decisions, T mar
       if (!m.regions[d.k].ring.empty()) add_ring_rows(m.regions[d.k].ring, d.i, m, margin, &lp);
       continue;
     }
-    // Spacing: sign * (W_i - W_j) >= s with W the chosen coordinate.
-    const int c = d.k / 2;
-    const T sign = (d.k % 2 == 0) ? T(1) : T(-1);
-    const T mi = T(c == 0 ? m.anchor[d.i].x : m.anchor[d.i].y);
-    const T mj = T(c == 0 ? m.anchor[d.j].x : m.anchor[d.j].y);
-    std::vector<std::pair<int, T>> row = {{col_a(d.i, c), sign},
-                                          {col_b(d.i, c), -sign},
-                                          {col_a(d.j, c), -sign},
-                                          {col_b(d.j, c), sign}};
+    // Spacing: n . (q_i - q_j) >= s, margin scaled by |n|_1 so it is a distance.
+    const Vec2 nd = m.facets[d.k];
+    const T nx(nd.x), ny(nd.y);
+    std::vector<std::pair<int, T>> row;
+    if (nd.x != 0) {
+      row.push_back({col_a(d.i, 0), nx});
+      row.push_back({col_b(d.i, 0), T(-nx)});
+      row.push_back({col_a(d.j, 0), T(-nx)});
+      row.push_back({col_b(d.j, 0), nx});
+    }
+    if (nd.y != 0) {
+      row.push_back({col_a(d.i, 1), ny});
+      row.push_back({col_b(d.i, 1), T(-ny)});
+      row.push_back({col_a(d.j, 1), T(-ny)});
+      row.push_back({col_b(d.j, 1), ny});
+    }
+    const T norm1 = T(nx < 0 ? T(-nx) : nx) + T(ny < 0 ? T(-ny) : ny);
     lp.rows.push_back(std::move(row));
-    lp.row_lo.push_back(T(m.spacing) + margin - sign * (mi - mj));
+    lp.row_lo.push_back(T(m.spacing) + margin * norm1 -
+                        nx * (T(m.anchor[d.i].x) - T(m.anchor[d.j].x)) -
+                        ny * (T(m.anchor[d.i].y) - T(m.anchor[d.j].y)));
     lp.row_hi.push_back(T(0));
     lp.row_lo_inf.push_back(false);
     lp.row_hi_inf.push_back(true);

@@ -207,3 +207,61 @@ TEST(Export, BothFormatsAreWrittenAndCbcAgreesOnTheMps) {
 
 }  // namespace
 }  // namespace formbench::milp
+
+namespace formbench::milp {
+namespace {
+
+TEST(KFacetSpacing, AgreesWithCbcIsEuclideanSafeAndRelaxesLInfinity) {
+  for (std::uint64_t seed = 1; seed <= 8; ++seed) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    Instance inst = benchmark_instance(InstanceShape::kRectangles, 5, seed);
+    inst.spacing = 0.12;  // large enough to bind
+    Settings s8;
+    s8.spacing_facets = 8;
+    const FormationResult r8 = closest_balanced_formation(inst, s8);
+    const FormationResult r4 = closest_balanced_formation(inst);
+    if (r4.status == SolveStatus::kInfeasible) continue;
+    ASSERT_EQ(r8.status, SolveStatus::kOptimal);
+    ASSERT_EQ(r4.status, SolveStatus::kOptimal);
+    EXPECT_TRUE(r8.certified);
+    const CbcResult c = solve_with_cbc(inst, 60, "-preprocess off", 8);
+    ASSERT_EQ(c.status, "optimal");
+    EXPECT_NEAR(r8.objective, c.objective, 1e-6);
+    EXPECT_EQ(exact_feasibility_violation(inst, r8.exact_targets, 8), "");
+    // Euclidean-safe: every pair at least s apart (up to the rounding of the normals).
+    for (size_t i = 0; i < r8.targets.size(); ++i)
+      for (size_t j = i + 1; j < r8.targets.size(); ++j)
+        EXPECT_GE(distance(r8.targets[i], r8.targets[j]), inst.spacing * (1 - 1e-12));
+    // The octagon lies inside the L-infinity square: K = 8 excludes less, never costs more.
+    EXPECT_LE(r8.objective, r4.objective + 1e-9);
+  }
+}
+
+TEST(KFacetSpacing, DiagonalPairClosedForm) {
+  // Two robots 0.07 apart along the diagonal, spacing 0.1, CoM at their midpoint. L-infinity
+  // needs one coordinate 0.03 further apart (cost 0.03). With K = 8 the diagonal facet needs
+  // n . d >= 0.1 with n = (1,1)/sqrt 2: each unit of L1 motion adds 1/sqrt 2, so the cost is
+  // sqrt 2 * (0.1 - 0.07 sqrt 2) = 0.1 sqrt 2 - 0.14.
+  const Instance inst =
+      rect_instance({{0, 0, 1, 1}}, {0.535, 0.535}, {{0.5, 0.5}, {0.57, 0.57}}, 0.1);
+  const FormationResult r4 = closest_balanced_formation(inst);
+  Settings s8;
+  s8.spacing_facets = 8;
+  const FormationResult r8 = closest_balanced_formation(inst, s8);
+  ASSERT_EQ(r4.status, SolveStatus::kOptimal);
+  ASSERT_EQ(r8.status, SolveStatus::kOptimal);
+  EXPECT_NEAR(r4.objective, 0.03, 1e-9);
+  EXPECT_NEAR(r8.objective, 0.1 * std::sqrt(2.0) - 0.14, 1e-9);
+  EXPECT_TRUE(r8.certified);
+  EXPECT_GE(distance(r8.targets[0], r8.targets[1]), 0.1 * (1 - 1e-12));
+}
+
+TEST(KFacetSpacing, NonIntegerFacetCountIsRejected) {
+  Instance inst = benchmark_instance(InstanceShape::kRectangles, 3, 1);
+  Settings s;
+  s.spacing_facets = 6.5;
+  EXPECT_FALSE(closest_balanced_formation(inst, s).call_ok);
+}
+
+}  // namespace
+}  // namespace formbench::milp

@@ -16,12 +16,12 @@ struct CbcResult {
   std::string message;   // why it did not run, when !ran
 };
 
-// Writes the instance's MILP as MPS to a temporary file, runs
+// Writes the instance's MILP (with K = spacing_facets) as MPS to a temporary file, runs
 // `cbc FILE -ratioGap 0 -allowableGap 1e-9 -sec T EXTRA -solve -solu OUT`, parses OUT and
 // removes both files. time_limit_s bounds CBC's own search; extra_options are passed verbatim
 // (e.g. "-preprocess off": CBC 2.10.8's default preprocessing was seen to return a suboptimal
 // point as "optimal" on one of these instances, see milp/README.md).
 CbcResult solve_with_cbc(const Instance& instance, double time_limit_s = 600,
-                         const std::string& extra_options = "");
+                         const std::string& extra_options = "", int spacing_facets = 4);
 
 }  // namespace formbench::milp

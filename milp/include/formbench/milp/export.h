@@ -11,10 +11,12 @@ namespace formbench::milp {
 // The big-M MILP: continuous X_i, Y_i in F's bounding box and deviations u_i >= |x_i - X_i|,
 // v_i >= |y_i - Y_i| (minimise sum u + v); the centroid rows sum X = N c_x, sum Y = N c_y;
 // binaries z_i_k (sum_k z_i_k = 1) switching on region k's box sides and slanted edges; and
-// binaries w_i_j_d (sum_d >= 1) switching on one of the four spacing half-planes. Every M is
+// binaries w_i_j_d (sum_d >= 1) switching on one of the spacing half-planes (four for
+// spacing_facets = 4, the L-infinity case; K facet normals otherwise, see Settings). Every M is
 // the tightest the bounding box allows, so the LP relaxations are as strong as big-M permits.
 // Numbers are printed with 17 significant digits (round-trip exact for doubles).
-std::string milp_as_lp(const Instance& instance);   // CPLEX LP format
-std::string milp_as_mps(const Instance& instance);  // MPS format (free-form names, no spaces)
+std::string milp_as_lp(const Instance& instance, int spacing_facets = 4);  // CPLEX LP format
+std::string milp_as_mps(const Instance& instance,
+                        int spacing_facets = 4);  // MPS, no spaces in names
 
 }  // namespace formbench::milp

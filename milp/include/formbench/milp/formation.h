@@ -27,6 +27,12 @@ struct Settings {
   // Optimality: stop when objective - bound <= max(absolute_gap, relative_gap * |objective|).
   double absolute_gap = 1e-8;  // metres of total L1 transport
   double relative_gap = 0.0;
+  // K of the K-facet spacing polygon (an integer in [3, 64]): pair (i, j) must satisfy
+  // n_k . (q_i - q_j) >= s for one outward normal n_k = (cos 2 pi k/K, sin 2 pi k/K) of a regular
+  // K-gon with inradius s. K = 4 is the paper's L-infinity spacing; any K implies
+  // ||q_i - q_j|| >= s (Euclidean-safe, up to the ~1e-16 rounding of n_k), and as K grows the
+  // excluded K-gon approaches the disk of radius s.
+  double spacing_facets = 4;
   // A constraint counts as satisfied by an LP point when violated by at most this (metres).
   double feasibility_tolerance = 1e-9;
   // Exact certification (rational re-solve of the final leaf, safe bounds of every leaf).
@@ -97,9 +103,11 @@ FormationResult closest_balanced_formation(const Instance& instance,
 
 // Independent exact check (GMP rationals) that targets, given as decimal or "p/q" strings, lie
 // in the footprint (boundary included; exact point-in-polygon-with-holes), have their centroid
-// exactly at the CoM, and are L-infinity apart by at least the spacing. Returns an empty string
+// exactly at the CoM, and are apart by at least the spacing (L-infinity for spacing_facets 4,
+// else along one of the K-facet normals of Settings::spacing_facets). Returns an empty string
 // when all hold, else a description of the first violation.
 std::string exact_feasibility_violation(
-    const Instance& instance, const std::vector<std::pair<std::string, std::string>>& targets);
+    const Instance& instance, const std::vector<std::pair<std::string, std::string>>& targets,
+    int spacing_facets = 4);
 
 }  // namespace formbench::milp
