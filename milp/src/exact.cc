@@ -206,7 +206,7 @@ ExactSolution certify_incumbent(const Model& m, const Instance& inst,
   for (const Decision& d : dec) {
     if (d.kind == Decision::kRegion)
       region_fixed[d.i] = 1;
-    else
+    else if (d.kind == Decision::kSpacing)
       pair_fixed[d.i * m.n + d.j] = 1;
   }
   for (int i = 0; i < m.n; ++i) {

@@ -89,6 +89,19 @@ Model make_model(const Instance& inst, int k_facets) {
       }
       m.regions.push_back({b, piece});
     }
+    if (!inst.footprint.holes().empty()) {
+      for (const Ring& piece : Footprint(inst.footprint.outer()).convex_decomposition()) {
+        Box b{piece[0], piece[0]};
+        for (const Vec2& v : piece) {
+          b.min = {std::min(b.min.x, v.x), std::min(b.min.y, v.y)};
+          b.max = {std::max(b.max.x, v.x), std::max(b.max.y, v.y)};
+        }
+        m.outer_pieces.push_back({b, piece});
+      }
+      for (const Ring& hole : inst.footprint.holes())
+        for (const Ring& piece : Footprint(hole).convex_decomposition())
+          m.hole_pieces.push_back(piece);
+    }
   }
   for (const Vec2& p : m.start)
     m.anchor.push_back(
@@ -141,8 +154,24 @@ double region_violation(const detail::Region& r, Vec2 q) {
   return v;
 }
 
+// Signed distance of q inside the convex ring (positive strictly inside, by the tightest edge).
+double inside_depth(const Ring& ring, Vec2 q) {
+  double depth = HUGE_VAL;
+  for (size_t e = 0; e < ring.size(); ++e) {
+    const Vec2 a = ring[e], b = ring[(e + 1) % ring.size()];
+    depth = std::min(depth, cross(b - a, q - a) / norm(b - a));
+  }
+  return depth;
+}
+
 bool decision_holds(const Model& m, const Decision& d, const std::vector<Vec2>& q, double tol) {
   if (d.kind == Decision::kRegion) return region_violation(m.regions[d.k], q[d.i]) <= tol;
+  if (d.kind == Decision::kOuter) return region_violation(m.outer_pieces[d.k], q[d.i]) <= tol;
+  if (d.kind == Decision::kHoleEdge) {
+    const Ring& r = m.hole_pieces[d.k];
+    const Vec2 a = r[d.j], b = r[(d.j + 1) % r.size()];
+    return cross(b - a, q[d.i] - a) / norm(b - a) <= tol;
+  }
   return dot(m.facets[d.k], q[d.i] - q[d.j]) >= m.spacing - tol;
 }
 
@@ -151,17 +180,24 @@ struct Branching {
   double amount = 0;
   Decision::Kind kind = Decision::kRegion;
   int i = -1, j = -1;
+  int k = -1;     // kHoleEdge: the hole piece
   int count = 0;  // number of violated constraints (for tie-breaking dives)
 };
 
 Branching find_violation(const Model& m, const std::vector<Decision>& dec,
                          const std::vector<Vec2>& q, double tol) {
-  std::vector<char> region_fixed(m.n, 0), pair_fixed(m.n * m.n, 0);
+  const size_t nh = m.hole_pieces.size();
+  std::vector<char> region_fixed(m.n, 0), pair_fixed(m.n * m.n, 0), outer_fixed(m.n, 0),
+      hole_fixed(m.n * nh, 0);
   for (const Decision& d : dec) {
     if (d.kind == Decision::kRegion)
       region_fixed[d.i] = 1;
-    else
+    else if (d.kind == Decision::kSpacing)
       pair_fixed[d.i * m.n + d.j] = 1;
+    else if (d.kind == Decision::kOuter)
+      outer_fixed[d.i] = 1;
+    else
+      hole_fixed[d.i * nh + d.k] = 1;
   }
   Branching b;
   for (int i = 0; i < m.n; ++i) {
@@ -171,10 +207,27 @@ Branching find_violation(const Model& m, const std::vector<Decision>& dec,
     if (v > tol) {
       ++b.count;
       // Regions first: a robot outside F makes its spacing rows meaningless.
-      if (b.kind != Decision::kRegion || b.i < 0 || v > b.amount) {
+      if (b.kind == Decision::kSpacing || b.i < 0 || v > b.amount) {
         b.amount = v;
         b.kind = Decision::kRegion;
         b.i = i;
+        // With holes, prefer the small disjunctions: outer pieces, then the edges of a hole
+        // piece q_i is strictly inside; the pieces of F only when neither applies.
+        if (!m.outer_pieces.empty()) {
+          double vo = HUGE_VAL;
+          for (const detail::Region& r : m.outer_pieces)
+            vo = std::min(vo, region_violation(r, q[i]));
+          if (vo > tol && !outer_fixed[i]) {
+            b.kind = Decision::kOuter;
+          } else {
+            for (size_t h = 0; h < nh; ++h)
+              if (!hole_fixed[i * nh + h] && inside_depth(m.hole_pieces[h], q[i]) > tol) {
+                b.kind = Decision::kHoleEdge;
+                b.k = static_cast<int>(h);
+                break;
+              }
+          }
+        }
       }
     }
   }
@@ -186,7 +239,7 @@ Branching find_violation(const Model& m, const std::vector<Decision>& dec,
       const double v = m.spacing - apart;
       if (v <= tol) continue;
       ++b.count;
-      if (b.i >= 0 && b.kind == Decision::kRegion) continue;
+      if (b.i >= 0 && b.kind != Decision::kSpacing) continue;
       if (b.i < 0 || v > b.amount) {
         b.amount = v;
         b.kind = Decision::kSpacing;
@@ -407,6 +460,12 @@ FormationResult BranchAndBound::run() {
     if (b.kind == Decision::kRegion) {
       for (int k = 0; k < static_cast<int>(model_.regions.size()); ++k)
         children.push_back({Decision::kRegion, b.i, -1, k});
+    } else if (b.kind == Decision::kOuter) {
+      for (int k = 0; k < static_cast<int>(model_.outer_pieces.size()); ++k)
+        children.push_back({Decision::kOuter, b.i, -1, k});
+    } else if (b.kind == Decision::kHoleEdge) {
+      for (int e = 0; e < static_cast<int>(model_.hole_pieces[b.k].size()); ++e)
+        children.push_back({Decision::kHoleEdge, b.i, e, b.k});
     } else {
       for (int k = 0; k < static_cast<int>(model_.facets.size()); ++k)
         children.push_back({Decision::kSpacing, b.i, b.j, k});

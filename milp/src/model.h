@@ -26,6 +26,13 @@ struct Model {
   std::vector<Vec2> start;
   Box bbox;
   std::vector<Region> regions;
+  // Tiered membership for polygons with holes (cheaper disjunctions than the pieces of F):
+  // q in F implies q in one convex piece of the outer ring, and, for every convex piece P of
+  // every hole, q on the closed outer side of one edge of P. Both are valid relaxations; the
+  // exact membership is still decided by `regions` when they are not enough (a point on a
+  // diagonal inside a hole satisfies them).
+  std::vector<Region> outer_pieces;  // empty unless F has holes
+  std::vector<Ring> hole_pieces;     // convex, counter-clockwise
   // Outward normals of the K-facet spacing polygon: pair (i, j) is apart along facet k when
   // n_k . (q_i - q_j) >= s. K = 4 is L-infinity, in the order +x, -x, +y, -y.
   std::vector<Vec2> facets;
@@ -52,10 +59,11 @@ inline std::vector<Vec2> spacing_normals(int k_facets) {
 
 Model make_model(const Instance& inst, int k_facets = 4);
 
-// A branching decision: robot i in region k, or pair (i, j) apart along facet k
+// A branching decision: robot i in region k; robot i in outer piece k (kOuter); robot i on the
+// outer side of edge j of hole piece k (kHoleEdge); or pair (i, j) apart along facet k
 // (n_k . (q_i - q_j) >= s; for K = 4: X_i - X_j, X_j - X_i, Y_i - Y_j, Y_j - Y_i >= s).
 struct Decision {
-  enum Kind : int { kRegion, kSpacing } kind;
+  enum Kind : int { kRegion, kSpacing, kOuter, kHoleEdge } kind;
   int i, j, k;
 };
 
@@ -111,8 +119,8 @@ LpData<T> build_lp(const Model& m, const std::vector<Decision>& decisions, T mar
     hi[2 * i + 1] = T(m.bbox.max.y);
   }
   for (const Decision& d : decisions) {
-    if (d.kind != Decision::kRegion) continue;
-    const Box& b = m.regions[d.k].box;
+    if (d.kind != Decision::kRegion && d.kind != Decision::kOuter) continue;
+    const Box& b = d.kind == Decision::kRegion ? m.regions[d.k].box : m.outer_pieces[d.k].box;
     lo[2 * d.i] = std::max<T>(lo[2 * d.i], T(b.min.x) + margin);
     hi[2 * d.i] = std::min<T>(hi[2 * d.i], T(b.max.x) - margin);
     lo[2 * d.i + 1] = std::max<T>(lo[2 * d.i + 1], T(b.min.y) + margin);
@@ -165,6 +173,27 @@ LpData<T> build_lp(const Model& m, const std::vector<Decision>& decisions, T mar
   for (const Decision& d : decisions) {
     if (d.kind == Decision::kRegion) {
       if (!m.regions[d.k].ring.empty()) add_ring_rows(m.regions[d.k].ring, d.i, m, margin, &lp);
+      continue;
+    }
+    if (d.kind == Decision::kOuter) {
+      add_ring_rows(m.outer_pieces[d.k].ring, d.i, m, margin, &lp);
+      continue;
+    }
+    if (d.kind == Decision::kHoleEdge) {
+      // Outside edge (p, q) of a counter-clockwise piece: (qy-py) X - (qx-px) Y >= same at p.
+      const Ring& ring = m.hole_pieces[d.k];
+      const Vec2 p = ring[d.j], q = ring[(d.j + 1) % ring.size()];
+      const T nx = T(q.y) - T(p.y), ny = -(T(q.x) - T(p.x));
+      const T h = nx * T(p.x) + ny * T(p.y);
+      const T norm1 = T(nx < 0 ? T(-nx) : nx) + T(ny < 0 ? T(-ny) : ny);
+      lp.rows.push_back({{col_a(d.i, 0), nx},
+                         {col_b(d.i, 0), T(-nx)},
+                         {col_a(d.i, 1), ny},
+                         {col_b(d.i, 1), T(-ny)}});
+      lp.row_lo.push_back(h + margin * norm1 - nx * T(m.anchor[d.i].x) - ny * T(m.anchor[d.i].y));
+      lp.row_hi.push_back(T(0));
+      lp.row_lo_inf.push_back(false);
+      lp.row_hi_inf.push_back(true);
       continue;
     }
     // Spacing: n . (q_i - q_j) >= s, margin scaled by |n|_1 so it is a distance.

@@ -4,6 +4,8 @@
 // branch-and-bound optimum.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <CGAL/Gmpzf.h>
 #include <CGAL/QP_functions.h>
 #include <CGAL/QP_models.h>
@@ -150,6 +152,41 @@ TEST(BruteForce, StarPolygonsN2) {
     for (int i = 0; i < 2; ++i)
       inst.robots.push_back({rng.uniform(-0.5, 0.5), rng.uniform(-0.5, 0.5)});
     inst.spacing = 0.1;
+    std::vector<Piece> pieces;
+    for (const Ring& ring : inst.footprint.convex_decomposition()) {
+      Box b{ring[0], ring[0]};
+      for (Vec2 v : ring) {
+        b.min = {std::min(b.min.x, v.x), std::min(b.min.y, v.y)};
+        b.max = {std::max(b.max.x, v.x), std::max(b.max.y, v.y)};
+      }
+      pieces.push_back({b, ring});
+    }
+    check_against_brute_force(inst, pieces);
+  }
+}
+
+TEST(BruteForce, PolygonWithAHoleAroundTheComN2) {
+  // The CoM sits in the middle of a hole, so the relaxation wants both robots inside it and the
+  // tiered hole disjunctions (outer pieces, hole-piece edges) have to do the work.
+  for (int variant = 0; variant < 4; ++variant) {
+    SCOPED_TRACE("variant " + std::to_string(variant));
+    Rng rng(100 + variant);
+    Ring outer, hole;
+    for (int k = 0; k < 6; ++k)
+      outer.push_back({0.3 * std::cos(k * M_PI / 3), 0.3 * std::sin(k * M_PI / 3)});
+    const double r = 0.05 + 0.02 * variant;
+    for (int k = 0; k < 5; ++k) {
+      const double rad = r * (k % 2 ? 0.6 : 1.0);  // a non-convex (star) hole
+      hole.push_back(
+          {rad * std::cos(2 * k * M_PI / 5 + 0.3), rad * std::sin(2 * k * M_PI / 5 + 0.3)});
+    }
+    std::reverse(hole.begin(), hole.end());
+    Instance inst;
+    inst.footprint = Footprint(outer, {hole});
+    inst.com = {0.001 * variant, -0.002};
+    for (int i = 0; i < 2; ++i)
+      inst.robots.push_back({rng.uniform(-0.05, 0.05), rng.uniform(-0.05, 0.05)});
+    inst.spacing = 0.05;
     std::vector<Piece> pieces;
     for (const Ring& ring : inst.footprint.convex_decomposition()) {
       Box b{ring[0], ring[0]};
