@@ -5,6 +5,7 @@
 #include <cmath>
 #include <memory>
 #include <queue>
+#include <tuple>
 
 #include "exact.h"
 #include "formbench/lib/error.h"
@@ -32,6 +33,8 @@ const std::vector<OptionInfo>& settings_table() {
       {"spacing-facets",
        "K of the K-facet spacing polygon (4: L-infinity; larger: Euclidean-safe), an integer", 3.0,
        64.0, 4.0, &Settings::spacing_facets},
+      {"strong-branching", "spacing pairs tried by strong branching at each node (1: none)", 1.0,
+       100.0, 4.0, &Settings::strong_branching_candidates},
       {"feasibility-tolerance", "violation (metres) below which an LP point is accepted", 1e-12,
        1e-4, 1e-9, &Settings::feasibility_tolerance},
   };
@@ -45,6 +48,8 @@ void validate_settings(const Settings& s) {
             std::string("option --") + o.name + " must lie in [" + std::to_string(o.min_value) +
                 ", " + std::to_string(o.max_value) + "]");
   }
+  require(s.strong_branching_candidates == std::floor(s.strong_branching_candidates),
+          "option --strong-branching must be an integer");
   require(s.spacing_facets == std::floor(s.spacing_facets),
           "option --spacing-facets must be an integer");
 }
@@ -455,7 +460,43 @@ FormationResult BranchAndBound::run() {
       break;
     }
     const std::vector<Vec2> q = targets_of(model_, node->x);
-    const Branching b = find_violation(model_, dec, q, tol);
+    Branching b = find_violation(model_, dec, q, tol);
+    if (b.kind == Decision::kSpacing && s_.strong_branching_candidates > 1) {
+      // Strong branching over the most violated pairs: the pair whose weakest child has the
+      // highest bound (ties: the most violated). Their LPs are a few warm pivots each.
+      std::vector<std::tuple<double, int, int>> cand;
+      std::vector<char> fixed(model_.n * model_.n, 0);
+      for (const Decision& d : dec)
+        if (d.kind == Decision::kSpacing) fixed[d.i * model_.n + d.j] = 1;
+      for (int i = 0; i < model_.n; ++i)
+        for (int j = i + 1; j < model_.n; ++j) {
+          if (fixed[i * model_.n + j]) continue;
+          double apart = -HUGE_VAL;
+          for (const Vec2& nk : model_.facets) apart = std::max(apart, dot(nk, q[i] - q[j]));
+          if (model_.spacing - apart > tol) cand.push_back({model_.spacing - apart, i, j});
+        }
+      std::sort(cand.begin(), cand.end(),
+                [](const auto& a, const auto& c) { return std::get<0>(a) > std::get<0>(c); });
+      const size_t limit =
+          std::min<size_t>(cand.size(), static_cast<size_t>(s_.strong_branching_candidates));
+      double best_score = -HUGE_VAL;
+      for (size_t c = 0; c < limit; ++c) {
+        double score = HUGE_VAL;
+        for (int k = 0; k < static_cast<int>(model_.facets.size()); ++k) {
+          std::vector<Decision> cdec = dec;
+          cdec.push_back({Decision::kSpacing, std::get<1>(cand[c]), std::get<2>(cand[c]), k});
+          LpResult lp;
+          int rows = 0;
+          if (evaluate(cdec, &node->basis, node->rows, &lp, &rows) == LpStatus::kOptimal)
+            score = std::min(score, lp.objective);
+        }
+        if (score > best_score) {
+          best_score = score;
+          b.i = std::get<1>(cand[c]);
+          b.j = std::get<2>(cand[c]);
+        }
+      }
+    }
     std::vector<Decision> children;
     if (b.kind == Decision::kRegion) {
       for (int k = 0; k < static_cast<int>(model_.regions.size()); ++k)

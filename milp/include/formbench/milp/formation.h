@@ -33,6 +33,10 @@ struct Settings {
   // ||q_i - q_j|| >= s (Euclidean-safe, up to the ~1e-16 rounding of n_k), and as K grows the
   // excluded K-gon approaches the disk of radius s.
   double spacing_facets = 4;
+  // Strong branching: at a node that branches on spacing, the up to this many most violated
+  // pairs are tried (all children's LPs solved) and the pair whose weakest child has the highest
+  // bound is taken. 1 turns it off. An integer.
+  double strong_branching_candidates = 4;
   // A constraint counts as satisfied by an LP point when violated by at most this (metres).
   double feasibility_tolerance = 1e-9;
   // Exact certification (rational re-solve of the final leaf, safe bounds of every leaf).
