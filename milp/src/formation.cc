@@ -5,6 +5,7 @@
 #include <cmath>
 #include <memory>
 #include <queue>
+#include <tuple>
 
 #include "exact.h"
 #include "formbench/lib/error.h"
@@ -29,6 +30,11 @@ const std::vector<OptionInfo>& settings_table() {
        &Settings::absolute_gap},
       {"relative-gap", "stop when objective - bound <= this * |objective|", 0.0, 1.0, 0.0,
        &Settings::relative_gap},
+      {"spacing-facets",
+       "K of the K-facet spacing polygon (4: L-infinity; larger: Euclidean-safe), an integer", 3.0,
+       64.0, 4.0, &Settings::spacing_facets},
+      {"strong-branching", "spacing pairs tried by strong branching at each node (1: none)", 1.0,
+       100.0, 4.0, &Settings::strong_branching_candidates},
       {"feasibility-tolerance", "violation (metres) below which an LP point is accepted", 1e-12,
        1e-4, 1e-9, &Settings::feasibility_tolerance},
   };
@@ -42,6 +48,10 @@ void validate_settings(const Settings& s) {
             std::string("option --") + o.name + " must lie in [" + std::to_string(o.min_value) +
                 ", " + std::to_string(o.max_value) + "]");
   }
+  require(s.strong_branching_candidates == std::floor(s.strong_branching_candidates),
+          "option --strong-branching must be an integer");
+  require(s.spacing_facets == std::floor(s.spacing_facets),
+          "option --spacing-facets must be an integer");
 }
 
 std::string status_name(SolveStatus s) {
@@ -62,8 +72,9 @@ std::string status_name(SolveStatus s) {
 
 namespace detail {
 
-Model make_model(const Instance& inst) {
+Model make_model(const Instance& inst, int k_facets) {
   Model m;
+  m.facets = spacing_normals(k_facets);
   m.n = static_cast<int>(inst.robots.size());
   m.spacing = inst.spacing;
   m.com = inst.com;
@@ -82,6 +93,19 @@ Model make_model(const Instance& inst) {
         b.max.y = std::max(b.max.y, v.y);
       }
       m.regions.push_back({b, piece});
+    }
+    if (!inst.footprint.holes().empty()) {
+      for (const Ring& piece : Footprint(inst.footprint.outer()).convex_decomposition()) {
+        Box b{piece[0], piece[0]};
+        for (const Vec2& v : piece) {
+          b.min = {std::min(b.min.x, v.x), std::min(b.min.y, v.y)};
+          b.max = {std::max(b.max.x, v.x), std::max(b.max.y, v.y)};
+        }
+        m.outer_pieces.push_back({b, piece});
+      }
+      for (const Ring& hole : inst.footprint.holes())
+        for (const Ring& piece : Footprint(hole).convex_decomposition())
+          m.hole_pieces.push_back(piece);
     }
   }
   for (const Vec2& p : m.start)
@@ -135,10 +159,25 @@ double region_violation(const detail::Region& r, Vec2 q) {
   return v;
 }
 
+// Signed distance of q inside the convex ring (positive strictly inside, by the tightest edge).
+double inside_depth(const Ring& ring, Vec2 q) {
+  double depth = HUGE_VAL;
+  for (size_t e = 0; e < ring.size(); ++e) {
+    const Vec2 a = ring[e], b = ring[(e + 1) % ring.size()];
+    depth = std::min(depth, cross(b - a, q - a) / norm(b - a));
+  }
+  return depth;
+}
+
 bool decision_holds(const Model& m, const Decision& d, const std::vector<Vec2>& q, double tol) {
   if (d.kind == Decision::kRegion) return region_violation(m.regions[d.k], q[d.i]) <= tol;
-  const double w = d.k < 2 ? q[d.i].x - q[d.j].x : q[d.i].y - q[d.j].y;
-  return (d.k % 2 == 0 ? w : -w) >= m.spacing - tol;
+  if (d.kind == Decision::kOuter) return region_violation(m.outer_pieces[d.k], q[d.i]) <= tol;
+  if (d.kind == Decision::kHoleEdge) {
+    const Ring& r = m.hole_pieces[d.k];
+    const Vec2 a = r[d.j], b = r[(d.j + 1) % r.size()];
+    return cross(b - a, q[d.i] - a) / norm(b - a) <= tol;
+  }
+  return dot(m.facets[d.k], q[d.i] - q[d.j]) >= m.spacing - tol;
 }
 
 // The violation the branch-and-bound branches on, or none.
@@ -146,17 +185,24 @@ struct Branching {
   double amount = 0;
   Decision::Kind kind = Decision::kRegion;
   int i = -1, j = -1;
+  int k = -1;     // kHoleEdge: the hole piece
   int count = 0;  // number of violated constraints (for tie-breaking dives)
 };
 
 Branching find_violation(const Model& m, const std::vector<Decision>& dec,
                          const std::vector<Vec2>& q, double tol) {
-  std::vector<char> region_fixed(m.n, 0), pair_fixed(m.n * m.n, 0);
+  const size_t nh = m.hole_pieces.size();
+  std::vector<char> region_fixed(m.n, 0), pair_fixed(m.n * m.n, 0), outer_fixed(m.n, 0),
+      hole_fixed(m.n * nh, 0);
   for (const Decision& d : dec) {
     if (d.kind == Decision::kRegion)
       region_fixed[d.i] = 1;
-    else
+    else if (d.kind == Decision::kSpacing)
       pair_fixed[d.i * m.n + d.j] = 1;
+    else if (d.kind == Decision::kOuter)
+      outer_fixed[d.i] = 1;
+    else
+      hole_fixed[d.i * nh + d.k] = 1;
   }
   Branching b;
   for (int i = 0; i < m.n; ++i) {
@@ -166,21 +212,39 @@ Branching find_violation(const Model& m, const std::vector<Decision>& dec,
     if (v > tol) {
       ++b.count;
       // Regions first: a robot outside F makes its spacing rows meaningless.
-      if (b.kind != Decision::kRegion || b.i < 0 || v > b.amount) {
+      if (b.kind == Decision::kSpacing || b.i < 0 || v > b.amount) {
         b.amount = v;
         b.kind = Decision::kRegion;
         b.i = i;
+        // With holes, prefer the small disjunctions: outer pieces, then the edges of a hole
+        // piece q_i is strictly inside; the pieces of F only when neither applies.
+        if (!m.outer_pieces.empty()) {
+          double vo = HUGE_VAL;
+          for (const detail::Region& r : m.outer_pieces)
+            vo = std::min(vo, region_violation(r, q[i]));
+          if (vo > tol && !outer_fixed[i]) {
+            b.kind = Decision::kOuter;
+          } else {
+            for (size_t h = 0; h < nh; ++h)
+              if (!hole_fixed[i * nh + h] && inside_depth(m.hole_pieces[h], q[i]) > tol) {
+                b.kind = Decision::kHoleEdge;
+                b.k = static_cast<int>(h);
+                break;
+              }
+          }
+        }
       }
     }
   }
   for (int i = 0; i < m.n; ++i)
     for (int j = i + 1; j < m.n; ++j) {
       if (pair_fixed[i * m.n + j]) continue;
-      const double v =
-          std::min(m.spacing - std::fabs(q[i].x - q[j].x), m.spacing - std::fabs(q[i].y - q[j].y));
+      double apart = -HUGE_VAL;
+      for (const Vec2& nk : m.facets) apart = std::max(apart, dot(nk, q[i] - q[j]));
+      const double v = m.spacing - apart;
       if (v <= tol) continue;
       ++b.count;
-      if (b.i >= 0 && b.kind == Decision::kRegion) continue;
+      if (b.i >= 0 && b.kind != Decision::kSpacing) continue;
       if (b.i < 0 || v > b.amount) {
         b.amount = v;
         b.kind = Decision::kSpacing;
@@ -210,7 +274,7 @@ struct OpenNode {
 class BranchAndBound {
  public:
   BranchAndBound(const Instance& inst, const Settings& s) : inst_(inst), s_(s) {
-    model_ = detail::make_model(inst);
+    model_ = detail::make_model(inst, static_cast<int>(s.spacing_facets));
   }
 
   FormationResult run();
@@ -396,13 +460,56 @@ FormationResult BranchAndBound::run() {
       break;
     }
     const std::vector<Vec2> q = targets_of(model_, node->x);
-    const Branching b = find_violation(model_, dec, q, tol);
+    Branching b = find_violation(model_, dec, q, tol);
+    if (b.kind == Decision::kSpacing && s_.strong_branching_candidates > 1) {
+      // Strong branching over the most violated pairs: the pair whose weakest child has the
+      // highest bound (ties: the most violated). Their LPs are a few warm pivots each.
+      std::vector<std::tuple<double, int, int>> cand;
+      std::vector<char> fixed(model_.n * model_.n, 0);
+      for (const Decision& d : dec)
+        if (d.kind == Decision::kSpacing) fixed[d.i * model_.n + d.j] = 1;
+      for (int i = 0; i < model_.n; ++i)
+        for (int j = i + 1; j < model_.n; ++j) {
+          if (fixed[i * model_.n + j]) continue;
+          double apart = -HUGE_VAL;
+          for (const Vec2& nk : model_.facets) apart = std::max(apart, dot(nk, q[i] - q[j]));
+          if (model_.spacing - apart > tol) cand.push_back({model_.spacing - apart, i, j});
+        }
+      std::sort(cand.begin(), cand.end(),
+                [](const auto& a, const auto& c) { return std::get<0>(a) > std::get<0>(c); });
+      const size_t limit =
+          std::min<size_t>(cand.size(), static_cast<size_t>(s_.strong_branching_candidates));
+      double best_score = -HUGE_VAL;
+      for (size_t c = 0; c < limit; ++c) {
+        double score = HUGE_VAL;
+        for (int k = 0; k < static_cast<int>(model_.facets.size()); ++k) {
+          std::vector<Decision> cdec = dec;
+          cdec.push_back({Decision::kSpacing, std::get<1>(cand[c]), std::get<2>(cand[c]), k});
+          LpResult lp;
+          int rows = 0;
+          if (evaluate(cdec, &node->basis, node->rows, &lp, &rows) == LpStatus::kOptimal)
+            score = std::min(score, lp.objective);
+        }
+        if (score > best_score) {
+          best_score = score;
+          b.i = std::get<1>(cand[c]);
+          b.j = std::get<2>(cand[c]);
+        }
+      }
+    }
     std::vector<Decision> children;
     if (b.kind == Decision::kRegion) {
       for (int k = 0; k < static_cast<int>(model_.regions.size()); ++k)
         children.push_back({Decision::kRegion, b.i, -1, k});
+    } else if (b.kind == Decision::kOuter) {
+      for (int k = 0; k < static_cast<int>(model_.outer_pieces.size()); ++k)
+        children.push_back({Decision::kOuter, b.i, -1, k});
+    } else if (b.kind == Decision::kHoleEdge) {
+      for (int e = 0; e < static_cast<int>(model_.hole_pieces[b.k].size()); ++e)
+        children.push_back({Decision::kHoleEdge, b.i, e, b.k});
     } else {
-      for (int k = 0; k < 4; ++k) children.push_back({Decision::kSpacing, b.i, b.j, k});
+      for (int k = 0; k < static_cast<int>(model_.facets.size()); ++k)
+        children.push_back({Decision::kSpacing, b.i, b.j, k});
     }
     long best_child = -1;
     for (const Decision& c : children) {
