@@ -2,6 +2,8 @@
 # Depends on: formbench::lib; Eigen (dense basis inverse of the dual simplex); GMP/gmpxx
 # (exact rational certification: re-solve of the incumbent's basis, Neumaier-Shcherbina bounds).
 pkg_check_modules(GMPXX REQUIRED IMPORTED_TARGET gmpxx)
+# Ipopt (coinor-libipopt-dev): the local NLP solver of the Euclidean polish (euclidean_polish.h).
+pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 add_library(formbench_milp
   src/dual_simplex.cc
   src/formation.cc
@@ -9,10 +11,11 @@ add_library(formbench_milp
   src/export.cc
   src/cbc.cc
   src/instances.cc
+  src/euclidean_polish.cc
 )
 add_library(formbench::milp ALIAS formbench_milp)
 target_include_directories(formbench_milp PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_compile_features(formbench_milp PUBLIC cxx_std_17)
 target_link_libraries(formbench_milp PUBLIC formbench::lib Eigen3::Eigen
-  PRIVATE PkgConfig::GMPXX formbench_warnings)
+  PRIVATE PkgConfig::GMPXX PkgConfig::IPOPT formbench_warnings)

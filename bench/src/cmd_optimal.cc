@@ -4,6 +4,7 @@
 #include <cmath>
 #include <fstream>
 #include <iostream>
+#include <optional>
 #include <sstream>
 
 #include <fmt/format.h>
@@ -13,6 +14,7 @@
 #include "formbench/lib/instance.h"
 #include "formbench/lib/load_model.h"
 #include "formbench/milp/cbc.h"
+#include "formbench/milp/euclidean_polish.h"
 #include "formbench/milp/export.h"
 #include "formbench/milp/formation.h"
 #include "formbench/milp/instances.h"
@@ -64,6 +66,23 @@ std::vector<int> parse_int_list(const std::string& s, const std::string& what) {
   return out;
 }
 
+nlohmann::json polish_json(const milp::PolishResult& p) {
+  nlohmann::json targets = nlohmann::json::array();
+  for (const Vec2& t : p.targets) targets.push_back({t.x, t.y});
+  return {{"status", milp::polish_status_name(p.status)},
+          {"objective", finite_or_null(p.objective)},
+          {"lower_bound", finite_or_null(p.lower_bound)},
+          {"lower_bound_status", p.lower_bound_status},
+          {"start_objective", finite_or_null(p.start_objective)},
+          {"targets", targets},
+          {"regions", p.regions},
+          {"ipopt_status", p.ipopt_status},
+          {"ipopt_iterations", p.ipopt_iterations},
+          {"message", p.message},
+          {"polish_time_s", p.polish_time_s},
+          {"lower_bound_time_s", p.lower_bound_time_s}};
+}
+
 double median(std::vector<double> v) {
   if (v.empty()) return NAN;
   std::sort(v.begin(), v.end());
@@ -77,7 +96,7 @@ void add_milp_commands(CLI::App& app, Action* action) {
   {
     struct Opts {
       std::string instance, export_lp, export_mps;
-      bool no_certify = false;
+      bool no_certify = false, euclidean = false;
       Format format = Format::kText;
       milp::Settings settings = milp::default_settings();
     };
@@ -91,6 +110,9 @@ void add_milp_commands(CLI::App& app, Action* action) {
     cmd->add_option("--export-lp", o->export_lp, "Also write the big-M MILP in CPLEX-LP format");
     cmd->add_option("--export-mps", o->export_mps, "Also write the big-M MILP in MPS format");
     cmd->add_flag("--no-certify", o->no_certify, "Skip the exact rational certification");
+    cmd->add_flag("--euclidean", o->euclidean,
+                  "Also polish to true circular spacing with Ipopt (regions fixed) and bracket "
+                  "the Euclidean optimum (lower bound: inscribed-K-gon MILP)");
     add_format_option(cmd, &o->format);
     on_run(cmd, action, [o]() {
       const Instance inst = read_instance(o->instance);
@@ -103,8 +125,16 @@ void add_milp_commands(CLI::App& app, Action* action) {
         write_file_atomically(o->export_mps, milp::milp_as_mps(inst, facets));
       const milp::FormationResult r = milp::closest_balanced_formation(inst, o->settings);
       if (!r.call_ok) throw InputError(o->instance + ": " + r.call_error);
+      std::optional<milp::PolishResult> polish;
+      if (o->euclidean) {
+        milp::PolishSettings ps;
+        ps.milp = o->settings;
+        polish = milp::polish_euclidean(inst, r, ps);
+      }
       if (o->format == Format::kJson) {
-        print_json(result_json(inst, r));
+        nlohmann::json j = result_json(inst, r);
+        if (polish) j["euclidean"] = polish_json(*polish);
+        print_json(j);
       } else {
         std::cout << "status " << milp::status_name(r.status) << ", objective "
                   << fmt::format("{:.12g}", r.objective) << ", bound "
@@ -116,6 +146,19 @@ void add_milp_commands(CLI::App& app, Action* action) {
           std::cout << "robot " << i << ": (" << inst.robots[i].x << ", " << inst.robots[i].y
                     << ") -> (" << fmt::format("{:.12g}", r.targets[i].x) << ", "
                     << fmt::format("{:.12g}", r.targets[i].y) << ")\n";
+        if (polish) {
+          const milp::PolishResult& p = *polish;
+          std::cout << "euclidean: status " << milp::polish_status_name(p.status) << ", objective "
+                    << fmt::format("{:.12g}", p.objective) << ", lower bound "
+                    << fmt::format("{:.12g}", p.lower_bound) << " (" << p.lower_bound_status
+                    << "), ipopt " << p.ipopt_status << ", " << p.ipopt_iterations
+                    << " iterations, " << fmt::format("{:.4f}", p.polish_time_s) << " s"
+                    << (p.message.empty() ? "" : ", " + p.message) << "\n";
+          for (size_t i = 0; i < p.targets.size(); ++i)
+            std::cout << "euclidean robot " << i << ": -> ("
+                      << fmt::format("{:.12g}", p.targets[i].x) << ", "
+                      << fmt::format("{:.12g}", p.targets[i].y) << ")\n";
+        }
       }
       return 0;
     });
@@ -217,6 +260,87 @@ void add_milp_commands(CLI::App& app, Action* action) {
                 disagree);
         }
       if (!o->csv.empty()) write_file_atomically(o->csv, csv.str());
+      if (o->format == Format::kJson) print_json({{"rows", rows}});
+      return 0;
+    });
+  }
+  {
+    struct Opts {
+      std::string ns = "3,5", shapes = "rect,star";
+      int instances = 5;
+      std::uint64_t seed = 1;
+      int facets = 4;
+      Format format = Format::kText;
+    };
+    auto o = std::make_shared<Opts>();
+    CLI::App* cmd = app.add_subcommand(
+        "bench-polish",
+        "Euclidean polish on seeded instances: bracket gap, gain over the MILP, Ipopt time");
+    cmd->add_option("--n", o->ns, "Team sizes, comma separated")->capture_default_str();
+    cmd->add_option("--shapes", o->shapes, "Footprints: rect, star")->capture_default_str();
+    cmd->add_option("--instances", o->instances, "Instances per N and shape")
+        ->capture_default_str();
+    cmd->add_option("--seed", o->seed, "First seed")->capture_default_str();
+    cmd->add_option("--spacing-facets", o->facets, "K of the safe and the inscribed K-gon")
+        ->check(CLI::Range(3, 64))
+        ->capture_default_str();
+    add_format_option(cmd, &o->format);
+    on_run(cmd, action, [o]() {
+      const std::vector<int> ns = parse_int_list(o->ns, "--n");
+      require(o->instances >= 1, "--instances must be at least 1");
+      std::vector<milp::InstanceShape> shapes;
+      {
+        std::stringstream ss(o->shapes);
+        std::string s;
+        while (std::getline(ss, s, ',')) shapes.push_back(milp::parse_instance_shape(s));
+      }
+      milp::PolishSettings ps;
+      ps.milp.spacing_facets = o->facets;
+      nlohmann::json rows = nlohmann::json::array();
+      if (o->format == Format::kText)
+        std::cout << "shape  N runs | polished | mean gap (ub-lb)/ub | mean gain over MILP | "
+                     "median/max polish s | median lb s\n";
+      for (milp::InstanceShape shape : shapes)
+        for (int n : ns) {
+          std::vector<double> gap, gain, tp, tl;
+          int polished = 0;
+          for (int k = 0; k < o->instances; ++k) {
+            const Instance inst =
+                milp::benchmark_instance(shape, n, o->seed + static_cast<std::uint64_t>(k));
+            const milp::FormationResult r = milp::closest_balanced_formation(inst, ps.milp);
+            const milp::PolishResult p = milp::polish_euclidean(inst, r, ps);
+            tp.push_back(p.polish_time_s);
+            tl.push_back(p.lower_bound_time_s);
+            if (p.status != milp::PolishStatus::kPolished) continue;
+            ++polished;
+            const double ub = std::max(p.objective, 1e-12);
+            gap.push_back((p.objective - p.lower_bound) / ub);
+            gain.push_back((r.objective - p.objective) / std::max(r.objective, 1e-12));
+            std::cerr << "." << std::flush;
+          }
+          std::cerr << "\n";
+          auto mean = [](const std::vector<double>& v) {
+            double t = 0;
+            for (double x : v) t += x;
+            return v.empty() ? NAN : t / static_cast<double>(v.size());
+          };
+          const char* sname = shape == milp::InstanceShape::kRectangles ? "rect" : "star";
+          const double tmax = *std::max_element(tp.begin(), tp.end());
+          rows.push_back({{"shape", sname},
+                          {"n", n},
+                          {"runs", o->instances},
+                          {"polished", polished},
+                          {"mean_relative_gap", finite_or_null(mean(gap))},
+                          {"mean_relative_gain", finite_or_null(mean(gain))},
+                          {"median_polish_s", median(tp)},
+                          {"max_polish_s", tmax},
+                          {"median_lower_bound_s", median(tl)}});
+          if (o->format == Format::kText)
+            std::cout << fmt::format(
+                "{:5} {:2} {:4} | {:4}/{:<3} | {:19.4f} | {:19.4f} | {:8.4f} {:8.4f} | {:8.4f}\n",
+                sname, n, o->instances, polished, o->instances, mean(gap), mean(gain), median(tp),
+                tmax, median(tl));
+        }
       if (o->format == Format::kJson) print_json({{"rows", rows}});
       return 0;
     });

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <fstream>
 
 #include "formbench/milp/instances.h"
@@ -97,6 +98,59 @@ TEST(OptimalCli, TextFormatAndBenchCommandRun) {
   ASSERT_EQ(j["rows"].size(), 1u);
   EXPECT_EQ(j["rows"][0]["disagree"], 0);
   EXPECT_EQ(j["rows"][0]["certified"], 2);
+}
+
+}  // namespace
+}  // namespace formbench
+
+namespace formbench {
+namespace {
+
+// --euclidean on the closed-form case of euclidean_polish_test: two robots at c -+ (a, a),
+// Euclidean optimum sqrt(s^2 - 4a^2) - 2a, inscribed-square bound s / sqrt(2) - 2a.
+TEST(OptimalCli, EuclideanPolishJsonAndText) {
+  const std::string dir = temp_dir();
+  write_text(dir + "/d.json",
+             R"({"footprint": {"rectangles": [[0,0,4,4]]}, "com": [2,2],
+                 "robots": [[1.8,1.8],[2.2,2.2]], "spacing": 1.0})");
+  const auto r =
+      testing::run_formbench("optimal --instance '" + dir + "/d.json' --euclidean --format json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  ASSERT_TRUE(j.contains("euclidean"));
+  const nlohmann::json& e = j["euclidean"];
+  for (const char* k : {"status", "objective", "lower_bound", "targets", "ipopt_status"})
+    EXPECT_TRUE(e.contains(k)) << k;
+  EXPECT_EQ(e["status"], "polished");
+  EXPECT_EQ(e["ipopt_status"], "Solve_Succeeded");
+  EXPECT_NEAR(e["objective"].get<double>(), std::sqrt(1 - 4 * 0.04) - 0.4, 1e-7);
+  EXPECT_NEAR(e["lower_bound"].get<double>(), 1 / std::sqrt(2.0) - 0.4, 1e-8);
+  EXPECT_EQ(e["targets"].size(), 2u);
+  EXPECT_NEAR(j["objective"].get<double>(), 0.6, 1e-9);
+
+  const auto t = testing::run_formbench("optimal --instance '" + dir +
+                                        "/d.json' --euclidean --spacing-facets 8");
+  ASSERT_EQ(t.exit_code, 0) << t.err;
+  EXPECT_NE(t.out.find("euclidean: status polished"), std::string::npos) << t.out;
+}
+
+TEST(OptimalCli, EuclideanOnAnInfeasibleInstanceReportsAStatus) {
+  const std::string dir = temp_dir();
+  write_text(dir + "/inf.json",
+             R"({"footprint": {"rectangles": [[0,0,0.4,0.4]]}, "robots": [[0.1,0.1],[0.3,0.3]],
+                 "spacing": 0.5})");
+  const auto r =
+      testing::run_formbench("optimal --instance '" + dir + "/inf.json' --euclidean --format json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["euclidean"]["status"], "no_milp_targets");
+  EXPECT_TRUE(j["euclidean"]["objective"].is_null());
+  EXPECT_EQ(j["euclidean"]["lower_bound_status"], "infeasible");
+}
+
+TEST(BenchPolishCli, BadFacetsIsExit2) {
+  const auto r = testing::run_formbench("bench-polish --spacing-facets 2");
+  EXPECT_EQ(r.exit_code, 2);
 }
 
 }  // namespace
