@@ -270,6 +270,7 @@ void add_milp_commands(CLI::App& app, Action* action) {
       int instances = 5;
       std::uint64_t seed = 1;
       int facets = 4;
+      double spacing_scale = 1;
       Format format = Format::kText;
     };
     auto o = std::make_shared<Opts>();
@@ -283,6 +284,10 @@ void add_milp_commands(CLI::App& app, Action* action) {
     cmd->add_option("--seed", o->seed, "First seed")->capture_default_str();
     cmd->add_option("--spacing-facets", o->facets, "K of the safe and the inscribed K-gon")
         ->check(CLI::Range(3, 64))
+        ->capture_default_str();
+    cmd->add_option("--spacing-scale", o->spacing_scale,
+                    "Multiply each instance's spacing 2 r_a(N) (the default rarely binds)")
+        ->check(CLI::Range(0.0, 100.0))
         ->capture_default_str();
     add_format_option(cmd, &o->format);
     on_run(cmd, action, [o]() {
@@ -305,13 +310,18 @@ void add_milp_commands(CLI::App& app, Action* action) {
           std::vector<double> gap, gain, tp, tl;
           int polished = 0;
           for (int k = 0; k < o->instances; ++k) {
-            const Instance inst =
+            Instance inst =
                 milp::benchmark_instance(shape, n, o->seed + static_cast<std::uint64_t>(k));
+            inst.spacing *= o->spacing_scale;
             const milp::FormationResult r = milp::closest_balanced_formation(inst, ps.milp);
             const milp::PolishResult p = milp::polish_euclidean(inst, r, ps);
             tp.push_back(p.polish_time_s);
             tl.push_back(p.lower_bound_time_s);
-            if (p.status != milp::PolishStatus::kPolished) continue;
+            if (p.status != milp::PolishStatus::kPolished) {
+              std::cerr << "[" << milp::status_name(r.status) << "/"
+                        << milp::polish_status_name(p.status) << "]";
+              continue;
+            }
             ++polished;
             const double ub = std::max(p.objective, 1e-12);
             gap.push_back((p.objective - p.lower_bound) / ub);

@@ -145,7 +145,11 @@ TEST(OptimalCli, EuclideanOnAnInfeasibleInstanceReportsAStatus) {
   const nlohmann::json j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["euclidean"]["status"], "no_milp_targets");
   EXPECT_TRUE(j["euclidean"]["objective"].is_null());
-  EXPECT_EQ(j["euclidean"]["lower_bound_status"], "infeasible");
+  // The L-infinity MILP is infeasible, but the box's diagonal (0.566) exceeds s = 0.5: the
+  // Euclidean problem is feasible, and so is its inscribed-square relaxation (apothem 0.354).
+  EXPECT_EQ(j["status"], "infeasible");
+  EXPECT_EQ(j["euclidean"]["lower_bound_status"], "optimal");
+  EXPECT_TRUE(j["euclidean"]["lower_bound"].is_number());
 }
 
 TEST(BenchPolishCli, BadFacetsIsExit2) {

@@ -96,13 +96,16 @@ struct Case {
   int n;
   std::uint64_t seed;
   int facets;
+  double spacing_scale;
 };
 
 class SeededPolish : public ::testing::TestWithParam<Case> {};
 
 TEST_P(SeededPolish, VerifiesAndIsBracketed) {
   const Case c = GetParam();
-  const Instance inst = benchmark_instance(c.shape, c.n, c.seed);
+  Instance inst = benchmark_instance(c.shape, c.n, c.seed);
+  // The default spacing 2 r_a(N) rarely binds on these footprints; scaled up, it does.
+  inst.spacing *= c.spacing_scale;
   PolishSettings ps;
   ps.milp.spacing_facets = c.facets;
   const FormationResult milp = closest_balanced_formation(inst, ps.milp);
@@ -136,7 +139,7 @@ std::vector<Case> seeded_cases() {
   for (InstanceShape shape : {InstanceShape::kRectangles, InstanceShape::kStar})
     for (int n : {3, 5})
       for (std::uint64_t seed = 1; seed <= 5; ++seed)
-        out.push_back({shape, n, seed, seed == 5 ? 8 : 4});
+        out.push_back({shape, n, seed, seed == 5 ? 8 : 4, seed <= 2 ? 1.0 : 1.5});
   return out;
 }
 
@@ -145,7 +148,8 @@ INSTANTIATE_TEST_SUITE_P(Seeded, SeededPolish, ::testing::ValuesIn(seeded_cases(
                            const Case& c = info.param;
                            return std::string(c.shape == InstanceShape::kStar ? "star" : "rect") +
                                   "_n" + std::to_string(c.n) + "_seed" + std::to_string(c.seed) +
-                                  "_k" + std::to_string(c.facets);
+                                  "_k" + std::to_string(c.facets) + "_x" +
+                                  std::to_string(static_cast<int>(10 * c.spacing_scale));
                          });
 
 }  // namespace
