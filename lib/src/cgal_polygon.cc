@@ -73,6 +73,30 @@ void check_ring(const Ring& r, const std::string& what) {
   const Polygon p = to_cgal(r);
   require(p.is_simple(), what + " is self-intersecting (not a simple polygon)");
   require(p.area() != 0, what + " has zero area");
+  // The queries run in double arithmetic (shoelace area, centroid): coordinates so large that the
+  // cross products overflow, or so small that the area underflows, would silently give an
+  // infinite or NaN CoM. Reject them here, where the file is named.
+  double a = 0, cx = 0, cy = 0;
+  double xmin = r[0].x, xmax = r[0].x, ymin = r[0].y, ymax = r[0].y;
+  for (size_t i = 0; i < r.size(); ++i) {
+    const Vec2 s = r[i], t = r[(i + 1) % r.size()];
+    const double c = cross(s, t);
+    a += c;
+    cx += (s.x + t.x) * c;
+    cy += (s.y + t.y) * c;
+    xmin = std::min(xmin, s.x);
+    xmax = std::max(xmax, s.x);
+    ymin = std::min(ymin, s.y);
+    ymax = std::max(ymax, s.y);
+  }
+  const Vec2 centroid{cx / (3 * a), cy / (3 * a)};
+  // The exact centroid lies in the bounding box; allow rounding slack of a millionth of it.
+  const double sx = 1e-6 * (xmax - xmin), sy = 1e-6 * (ymax - ymin);
+  require(std::isfinite(a) && a != 0 && is_finite(centroid) && centroid.x >= xmin - sx &&
+              centroid.x <= xmax + sx && centroid.y >= ymin - sy && centroid.y <= ymax + sy,
+          what +
+              " is out of the range of double-precision geometry (coordinates too large or "
+              "too small for its area and centroid)");
 }
 
 }  // namespace
@@ -134,6 +158,8 @@ Footprint Footprint::from_rectangles(const std::vector<Rect>& rects) {
   const PolygonWithHoles& pwh = parts.front();
   // Union vertices lie on the input coordinates, so the conversion to double is exact.
   Ring outer = to_ring(without_collinear(pwh.outer_boundary()));
+  // Checked before the catch below, which would misreport its errors as a pinched cavity.
+  check_ring(outer, "rectangle union");
   std::vector<Ring> holes;
   for (auto h = pwh.holes_begin(); h != pwh.holes_end(); ++h)
     holes.push_back(to_ring(without_collinear(*h)));

@@ -243,6 +243,28 @@ TEST(Footprint, ValidationNamesTheProblem) {
       InputError, "holes 0 and 1");
 }
 
+// Coordinates whose double-precision area or centroid overflow or underflow would give a NaN or
+// infinite CoM further on (and crashed the MILP); they must be rejected when the file is read.
+TEST(Footprint, RejectsCoordinatesOutsideDoubleGeometry) {
+  EXPECT_THROW_MSG(Footprint({{0, 0}, {1e300, 0}, {1e300, 1e300}, {0, 1e300}}), InputError,
+                   "outer ring is out of the range of double-precision geometry");
+  EXPECT_THROW_MSG(Footprint({{0, 0}, {1e-300, 0}, {1e-300, 1e-300}, {0, 1e-300}}), InputError,
+                   "out of the range");
+  // Far from the origin: the shoelace cross products overflow although the area (1e290) does not.
+  EXPECT_THROW_MSG(Footprint({{1e155, 1e155}, {1e155 + 1e145, 1e155}, {1e155, 1e155 + 1e145}}),
+                   InputError, "out of the range");
+  EXPECT_THROW_MSG(Footprint::from_rectangles({{0, 0, 1e200, 1e200}}), InputError,
+                   "rectangle union is out of the range");
+  const Ring sq{{-1, -1}, {1, -1}, {1, 1}, {-1, 1}};
+  EXPECT_THROW_MSG(Footprint(sq, {{{1e-200, 1e-200}, {2e-200, 1e-200}, {1e-200, 2e-200}}}),
+                   InputError, "hole 0 is out of the range");
+  // Ordinary small and large objects stay valid, and their centroid is right.
+  const Footprint big({{-1e6, -1e6}, {3e6, -1e6}, {3e6, 1e6}, {-1e6, 1e6}});
+  EXPECT_NEAR(big.centroid().x, 1e6, 1e-6);
+  const Footprint tiny({{1e-6, 1e-6}, {2e-6, 1e-6}, {2e-6, 2e-6}, {1e-6, 2e-6}});
+  EXPECT_NEAR(tiny.centroid().x, 1.5e-6, 1e-18);
+}
+
 TEST(Obstacles, RayCastsMatchBruteForce) {
   Rng rng(31);
   for (int t = 0; t < 2000; ++t) {
