@@ -43,8 +43,10 @@ LoadedPolicy policy_from_safetensors(const SafetensorsFile& file, const std::str
     const std::string& s = md.at("u_range");
     char* end = nullptr;
     meta.u_range = std::strtod(s.c_str(), &end);
-    require(end && *end == '\0' && !s.empty() && std::isfinite(meta.u_range) && meta.u_range > 0,
-            source + ": __metadata__ u_range '" + s + "' is not a positive number");
+    require(end && *end == '\0' && !s.empty() && std::isfinite(meta.u_range) && meta.u_range > 0 &&
+                meta.u_range <= kMaxActionRange,
+            source + ": __metadata__ u_range '" + s + "' is not a number in (0, " +
+                nlohmann::json(kMaxActionRange).dump() + "]");
   }
   if (md.count("obs_layout"))
     meta.layout = ObservationLayout::from_json(

@@ -28,17 +28,21 @@ PhysicsSettings physics_from_json(const nlohmann::json& j, const std::string& so
   for (auto it = j.begin(); it != j.end(); ++it) {
     const std::string& k = it.key();
     const nlohmann::json& v = it.value();
-    const auto num = [&](double lo) {
+    // Upper bounds keep a rollout finite and bounded in time: a huge dt or u_range overflows
+    // the integration to NaN, and a huge substep count never finishes.
+    const auto num = [&](double lo, double hi = std::numeric_limits<double>::max()) {
       require(v.is_number(), source + ": physics." + k + " must be a number");
       const double x = v.get<double>();
-      require(std::isfinite(x) && x >= lo, source + ": physics." + k + " is out of range");
+      require(std::isfinite(x) && x >= lo && x <= hi,
+              source + ": physics." + k + " is out of range (" + v.dump() + ")");
       return x;
     };
     if (k == "dt")
-      s.dt = num(1e-9);
-    else if (k == "substeps")
-      s.substeps = static_cast<int>(num(1));
-    else if (k == "drag")
+      s.dt = num(1e-9, 10);
+    else if (k == "substeps") {
+      require(v.is_number_integer(), source + ": physics.substeps must be an integer");
+      s.substeps = static_cast<int>(num(1, 1000));
+    } else if (k == "drag")
       s.drag = num(0);
     else if (k == "collision_force")
       s.collision_force = num(0);
@@ -51,7 +55,7 @@ PhysicsSettings physics_from_json(const nlohmann::json& j, const std::string& so
     else if (k == "agent_mass")
       s.agent_mass = num(1e-12);
     else if (k == "u_range")
-      s.u_range = num(1e-12);
+      s.u_range = num(1e-12, kMaxActionRange);
     else if (k == "arena_half_size")
       s.arena_half_size = num(1e-12);
     else if (k == "rk4") {

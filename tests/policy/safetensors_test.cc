@@ -128,6 +128,11 @@ TEST(PolicyFile, ShapeMustMatchTheObservationDimension) {
   f = small_policy_file(3, 36);
   f.metadata["hidden_sizes"] = "[5]";
   EXPECT_THROW_MSG(policy_from_safetensors(f, "w"), InputError, "hidden_sizes [5] does not match");
+  // An action range so large that the float actions overflow (they printed as null).
+  f = small_policy_file(3, 36);
+  f.metadata["u_range"] = "1e300";
+  EXPECT_THROW_MSG(policy_from_safetensors(f, "w"), InputError,
+                   "w: __metadata__ u_range '1e300' is not a number in (0, 1000");
   f = small_policy_file(3, 36);
   f.metadata.erase("n_agents");
   EXPECT_THROW_MSG(policy_from_safetensors(f, "w"), InputError, "lacks 'n_agents'");

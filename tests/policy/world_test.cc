@@ -6,6 +6,7 @@
 #include <cmath>
 #include <functional>
 
+#include "formbench/lib/error.h"
 #include "formbench/lib/scene.h"
 #include "formbench/policy/observation.h"
 
@@ -33,6 +34,30 @@ Vec2 rk4_by_hand(double th, double v, double w, double dt) {
   return Vec2{std::cos(t1) + 2 * std::cos(t2) + 2 * std::cos(t3) + std::cos(t4),
               std::sin(t1) + 2 * std::sin(t2) + 2 * std::sin(t3) + std::sin(t4)} *
          (v * dt / 6);
+}
+
+// Physics settings come from weights files: values whose rollout would overflow to NaN, never
+// finish, or be silently truncated (substeps 2.5, or 1e300 cast to int) are bad input.
+TEST(PhysicsSettings, OutOfRangeValuesAreRejected) {
+  const auto parse = [](const char* text) {
+    return physics_from_json(nlohmann::json::parse(text), "w.safetensors: __metadata__");
+  };
+  for (const char* bad :
+       {R"({"substeps": 1e300})", R"({"substeps": 2.5})", R"({"substeps": 1000000000})",
+        R"({"substeps": 0})", R"({"dt": 1e300})", R"({"dt": 0})", R"({"u_range": 1e300})"}) {
+    try {
+      parse(bad);
+      ADD_FAILURE() << bad << " was accepted";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("w.safetensors: __metadata__: physics."),
+                std::string::npos)
+          << e.what();
+    }
+  }
+  const PhysicsSettings s = parse(R"({"substeps": 4, "dt": 0.05, "u_range": 2})");
+  EXPECT_EQ(s.substeps, 4);
+  EXPECT_DOUBLE_EQ(s.dt, 0.05);
+  EXPECT_DOUBLE_EQ(s.u_range, 2);
 }
 
 TEST(WorldPhysics, WithoutDragOneStepIsTheRk4Unicycle) {

@@ -15,6 +15,10 @@ namespace formbench::policy {
 
 // VMAS's constants with its defaults (vmas/simulator/core.py, utils.py). Units: simulator
 // metres, seconds, kilograms.
+// The largest accepted action range u_range (VMAS's default is 1): beyond it the float actions
+// and the integration overflow, so weights or settings asking for more are rejected as bad input.
+inline constexpr double kMaxActionRange = 1e3;
+
 struct PhysicsSettings {
   double dt = 0.1;               // seconds per environment step
   int substeps = 1;              // physics substeps per step (sub_dt = dt / substeps)
@@ -30,7 +34,8 @@ struct PhysicsSettings {
 };
 
 // Settings as a JSON object (every field) and back; missing keys keep their defaults, unknown
-// keys or out-of-range values throw InputError naming source.
+// keys or out-of-range values (dt outside [1e-9, 10] s, substeps not an integer in [1, 1000],
+// u_range above kMaxActionRange, ...) throw InputError naming source.
 nlohmann::json physics_to_json(const PhysicsSettings& s);
 PhysicsSettings physics_from_json(const nlohmann::json& j, const std::string& source);
 
