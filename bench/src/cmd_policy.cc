@@ -1,4 +1,5 @@
 // `formbench act`, `formbench eval` and `formbench tune` (SPEC §7): the policy runner's CLI.
+#include <cmath>
 #include <iostream>
 #include <memory>
 #include <sstream>
@@ -85,13 +86,16 @@ void add_policy_commands(CLI::App& app, Action* action) {
                 o->obs + ": row " + std::to_string(rows) + " must hold " + std::to_string(dim) +
                     " numbers (the policy's observation dimension)");
         for (const auto& v : row) {
-          require(v.is_number() && std::isfinite(v.get<double>()),
+          // The actor runs in float32: a double beyond float range would become infinite.
+          require(v.is_number() && std::isfinite(v.get<double>()) &&
+                      std::isfinite(static_cast<float>(v.get<double>())),
                   o->obs + ": row " + std::to_string(rows) +
-                      " holds a non-finite or non-numeric value");
+                      " holds a non-numeric value or one beyond float range");
           obs.push_back(v.get<float>());
         }
         ++rows;
       }
+      require(rows >= 1, o->obs + ": \"obs\" has no rows (one row per agent is expected)");
       std::vector<float> act(static_cast<size_t>(rows) * 2);
       if (o->stochastic) {
         std::vector<Rng> rngs;
@@ -103,6 +107,10 @@ void add_policy_commands(CLI::App& app, Action* action) {
       } else {
         p.actor.act(obs.data(), rows, p.meta.u_range, act.data());
       }
+      for (int r = 0; r < rows; ++r)
+        require(std::isfinite(act[2 * r]) && std::isfinite(act[2 * r + 1]),
+                o->obs + ": row " + std::to_string(r) +
+                    " drives the actor to a non-finite output (observation values too large)");
       nlohmann::json actions = nlohmann::json::array();
       for (int r = 0; r < rows; ++r) actions.push_back({act[2 * r], act[2 * r + 1]});
       if (o->format == Format::kJson) {

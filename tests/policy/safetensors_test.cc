@@ -178,5 +178,30 @@ TEST(PolicyFile, CliRejectsCorruptWeightsWithExitCode2) {
   EXPECT_NE(r.out.find("\"actions\""), std::string::npos);
 }
 
+// Observations the float32 actor cannot represent printed null actions with exit 0, and an
+// empty "obs" printed no actions; both are bad input.
+TEST(PolicyFile, CliActRejectsObservationsBeyondFloatRangeAndEmptyObs) {
+  const std::string dir = ::testing::TempDir();
+  const std::string weights = fixture_path_for_test("actor_2x16_tanh_n3.safetensors");
+  const auto act = [&](const std::string& name, const std::string& obs_json) {
+    const std::string obs = dir + name;
+    std::ofstream(obs) << obs_json;
+    return run_command_for_test(std::string(FORMBENCH_BINARY) + " act --policy " + weights +
+                                " --obs " + obs + " --format json");
+  };
+  std::string row;
+  for (int k = 0; k < 36; ++k) row += std::string(k ? "," : "") + (k == 5 ? "1e300" : "0.1");
+  CommandResult r = act("policy_obs_huge.json", "{\"obs\": [[" + row + "]]}");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(r.out.empty()) << r.out;
+  EXPECT_NE(r.err.find("policy_obs_huge.json: row 0 holds a non-numeric value or one beyond float"),
+            std::string::npos)
+      << r.err;
+  r = act("policy_obs_empty.json", "{\"obs\": []}");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(r.out.empty()) << r.out;
+  EXPECT_NE(r.err.find("policy_obs_empty.json: \"obs\" has no rows"), std::string::npos) << r.err;
+}
+
 }  // namespace
 }  // namespace formbench::policy
