@@ -3,6 +3,7 @@
 #include <unistd.h>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -148,6 +149,11 @@ Instance parse_instance(const json& j, const std::string& source) {
 }
 
 json read_json_file(const std::string& path) {
+  // An ifstream opens a directory without complaint and reads nothing from it, which would be
+  // reported as malformed JSON.
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    throw InputError(path + ": is a directory, not a file");
   std::ifstream in(path);
   if (!in) throw InputError(path + ": cannot open file");
   std::stringstream ss;

@@ -49,6 +49,9 @@ TEST(Cli, BadInstancesExitTwoWithAMessageNamingTheProblem) {
       {"disconnected",
        R"({"footprint": {"rectangles": [[0,0,1,1],[3,3,4,4]]}, "robots": [[0.5,0.5]]})",
        "not connected"},
+      {"huge_rectangle",
+       R"({"footprint": {"rectangles": [[0,0,1e200,1e200]]}, "robots": [[0.5,0.5]]})",
+       "out of the range of double-precision geometry"},
       {"bad_com",
        R"({"footprint": {"rectangles": [[0,0,1,1]]}, "robots": [[0.5,0.5]], "com": "x"})",
        "com must be an [x, y] pair"},
@@ -66,6 +69,11 @@ TEST(Cli, BadInstancesExitTwoWithAMessageNamingTheProblem) {
   const auto missing = run_formbench("load --instance /nonexistent/file.json");
   EXPECT_EQ(missing.exit_code, 2);
   EXPECT_NE(missing.err.find("cannot open"), std::string::npos);
+  // A directory read as nothing and was reported as malformed JSON.
+  const auto directory = run_formbench("load --instance '" + dir + "'");
+  EXPECT_EQ(directory.exit_code, 2);
+  EXPECT_NE(directory.err.find(dir + ": is a directory, not a file"), std::string::npos)
+      << directory.err;
 }
 
 TEST(Cli, BadOptionsExitTwo) {

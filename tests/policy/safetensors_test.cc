@@ -110,6 +110,12 @@ TEST(Safetensors, CorruptionsNameTheTensorAndTheProblem) {
       InputError, "tensor 'w': data_offsets [16, 0] are reversed");
 }
 
+TEST(Safetensors, ADirectoryIsNamedAsOne) {
+  // It opened as an empty stream and was reported as "truncated: 0 bytes".
+  const std::string dir = ::testing::TempDir();
+  EXPECT_THROW_MSG(read_safetensors(dir), InputError, ": is a directory, not a file");
+}
+
 TEST(PolicyFile, ShapeMustMatchTheObservationDimension) {
   // N = 3 needs 3N + 27 = 36 inputs; 35 is rejected, naming the tensor.
   EXPECT_THROW_MSG(
