@@ -23,6 +23,11 @@ enum class Format { kText, kJson };
 void add_format_option(CLI::App* cmd, Format* format);
 // Prints exactly one JSON object on stdout (pretty, newline-terminated).
 void print_json(const nlohmann::json& j);
+// Adds a check to every --seed and --index option of app and its subcommands, at any depth:
+// they are unsigned 64-bit, and CLI11 would wrap "-1" to 2^64 - 1 and saturate values beyond
+// 2^64 - 1 silently, so that different seeds on the command line gave the same runs. The
+// check accepts only decimal digits whose value fits in 64 bits.
+void check_unsigned_options(CLI::App& app);
 // Sets *action to run when cmd is the chosen subcommand.
 void on_run(CLI::App* cmd, Action* action, Action run);
 

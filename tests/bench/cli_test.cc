@@ -254,6 +254,28 @@ TEST(BenchCli, PlainRefusalsExitTwo) {
   EXPECT_EQ(formbench("table3 --policy start --envs E9 --out " + d + "/e", d), 2);
 }
 
+// CLI11 wrapped "--seed -1" to 2^64 - 1 and saturated seeds beyond 2^64 - 1, so distinct
+// seeds on the command line silently ran the same scenes.
+TEST(BenchCli, SeedsOutsideUnsigned64BitsAreRefused) {
+  const std::string d = fresh_test_dir();
+  std::string out, err;
+  for (const char* seed : {"-1", "18446744073709551616", "1e3"}) {
+    EXPECT_EQ(
+        formbench(std::string("scene --env E1 --n 3 --format json --seed ") + seed, d, &out, &err),
+        2)
+        << seed;
+    EXPECT_TRUE(out.empty()) << seed << ": " << out;
+    EXPECT_NE(err.find("--seed"), std::string::npos) << err;
+  }
+  EXPECT_EQ(formbench(kSmall + " --seed -1 --out " + d + "/neg", d), 2);
+  EXPECT_FALSE(fs::exists(d + "/neg"));
+  EXPECT_EQ(formbench("eval --policy scripted:load-feedback --env E1 --n 3 --runs 1 --seed -1", d),
+            2);
+  ASSERT_EQ(formbench("scene --env E1 --n 3 --format json --seed 18446744073709551615", d, &out),
+            0);
+  EXPECT_EQ(json::parse(out)["seed"].get<std::uint64_t>(), 18446744073709551615ull);
+}
+
 TEST(BenchCli, RenderWritesSvgFigures) {
   const std::string d = fresh_test_dir();
   ASSERT_EQ(formbench("render scene --env E5 --n 5 --seed 2 --out " + d + "/e5.svg", d), 0);
