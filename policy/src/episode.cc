@@ -173,7 +173,9 @@ EpisodeResult run_episode(const Scene& scene, Controller& controller,
 
 EvaluationResult evaluate(Env env, int n, int runs, std::uint64_t seed,
                           const Controller& controller, const EpisodeSettings& settings, int jobs) {
-  require(runs >= 1, "--runs must be at least 1");
+  // The cap matches the harness's (bench::validate): every episode's result is kept in memory,
+  // and 2e9 runs ended in std::bad_alloc.
+  require(runs >= 1 && runs <= 1000000, "--runs must lie in [1, 1000000]");
   require(jobs >= 1, "--jobs must be at least 1");
   require(n >= 1 && n <= 200, "--n must lie in [1, 200]");
   require(controller.team_size() == 0 || controller.team_size() == n,

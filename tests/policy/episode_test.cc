@@ -103,6 +103,12 @@ TEST(EvalCli, BadInputExitsWith2) {
                            " --env E1 --n 4 --runs 1");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("N = 3"), std::string::npos) << r.err;
+  // Two billion runs ended in std::bad_alloc, an "internal error" with exit code 3.
+  r = run_command_for_test(std::string(FORMBENCH_BINARY) +
+                           " eval --policy scripted:load-feedback --env E1 --n 3 --runs 2000000000"
+                           " --max-steps 1");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--runs must lie in [1, 1000000]"), std::string::npos) << r.err;
 }
 
 TEST(Tune, NloptImprovesOrKeepsTheTrainingScoreWithinItsBudget) {

@@ -118,7 +118,7 @@ struct EvaluationResult {
 // Runs `runs` episodes of env with n agents on scenes generate_scene(env, n, seed + k), on `jobs`
 // threads. Episodes are grouped in fixed batches of settings.batch_envs, so every number
 // (including trajectory hashes) is the same for any job count. Throws InputError when the
-// controller's team size differs from n.
+// controller's team size differs from n, or runs is outside [1, 1000000].
 EvaluationResult evaluate(Env env, int n, int runs, std::uint64_t seed,
                           const Controller& controller, const EpisodeSettings& settings, int jobs);
 
