@@ -210,11 +210,14 @@ void add_policy_commands(CLI::App& app, Action* action) {
       for (std::string t; std::getline(es, t, ',');) s.envs.push_back(parse_env(t));
       s.team_sizes.clear();
       for (std::string t; std::getline(ns, t, ',');) {
+        // std::stoi alone would read "3abc" as 3.
+        std::size_t used = 0;
         try {
-          s.team_sizes.push_back(std::stoi(t));
+          s.team_sizes.push_back(std::stoi(t, &used));
         } catch (const std::exception&) {
-          throw InputError("--n: '" + t + "' is not an integer");
+          used = 0;
         }
+        if (used == 0 || used != t.size()) throw InputError("--n: '" + t + "' is not an integer");
       }
       for (Env e : s.envs) require(e != Env::kTable4, "--envs must be among E1..E5");
       s.runs = o->runs;

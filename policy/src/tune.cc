@@ -37,6 +37,11 @@ TuneResult tune_load_feedback(
           "tune needs at least one environment and team size");
   require(s.runs >= 1, "--runs must be at least 1");
   require(s.max_evaluations >= 1, "--max-evals must be at least 1");
+  // Checked here, not only inside evaluate(): NLopt stops on any exception from the objective,
+  // and a bad setting must not pass for a finished run with zero evaluations.
+  for (int n : s.team_sizes) require(n >= 1 && n <= 200, "--n must lie in [1, 200]");
+  require(s.jobs >= 1, "--jobs must be at least 1");
+  require(s.episode.max_steps >= 1, "--max-steps must be at least 1");
   // Training scenes must never be evaluation scenes.
   require(s.seed >= kTrainingSeedBase,
           "--seed must be at least " + std::to_string(kTrainingSeedBase) +
@@ -107,6 +112,8 @@ TuneResult tune_load_feedback(
     result.nlopt_status = status == nlopt::MAXEVAL_REACHED
                               ? "maxeval_reached"
                               : "converged (" + std::to_string(static_cast<int>(status)) + ")";
+  } catch (const InputError&) {
+    throw;  // bad input met inside an evaluation is an error, not a stopping reason
   } catch (const std::exception& e) {
     // NLopt reports round-off limited progress as an exception; the best point is still valid.
     result.nlopt_status = std::string("stopped: ") + e.what();

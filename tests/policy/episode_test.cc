@@ -133,6 +133,25 @@ TEST(Tune, NloptImprovesOrKeepsTheTrainingScoreWithinItsBudget) {
   }
 }
 
+// N = 0 or --jobs 0 made every evaluation throw inside NLopt's objective; the exception was
+// taken for a stopping reason and tune printed "tuned in 0 evaluations" with exit code 0. And
+// "--n 3abc" was read as 3.
+TEST(TuneCli, BadTeamSizesAndJobsExitTwo) {
+  for (const char* args : {" --n 0", " --n 3 --jobs 0", " --n 3abc", " --n 3,x"}) {
+    const CommandResult r = run_command_for_test(std::string(FORMBENCH_BINARY) +
+                                                 " tune --envs E1 --runs 1 --max-evals 1" + args);
+    EXPECT_EQ(r.exit_code, 2) << args << ": " << r.err;
+    EXPECT_TRUE(r.out.empty()) << args << ": " << r.out;
+  }
+  TuneSettings s;
+  s.envs = {Env::kE1};
+  s.team_sizes = {0};
+  s.runs = 1;
+  s.max_evaluations = 1;
+  EXPECT_THROW_MSG(tune_load_feedback(LoadFeedbackGains{}, s, {}), InputError,
+                   "--n must lie in [1, 200]");
+}
+
 TEST(TuneCli, RefusesEvaluationSeeds) {
   const CommandResult r =
       run_command_for_test(std::string(FORMBENCH_BINARY) + " tune --seed 0 --runs 1 --max-evals 1");
