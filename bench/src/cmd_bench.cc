@@ -6,6 +6,7 @@
 #include <atomic>
 #include <cmath>
 #include <csignal>
+#include <filesystem>
 #include <iostream>
 
 #include <fmt/format.h>
@@ -204,7 +205,22 @@ int run_study_command(bench::StudySettings settings, const StudyOpts& o) {
 
   const MethodRegistry registry = cli_registry();
   const Scorer scorer = o.score ? cli_scorer() : bench::unscored_scorer();
-  const bench::StudyResult r = bench::run_study(settings, registry, scorer, ex);
+  // Some bad input shows only when the first run starts (a policy built for another N), after
+  // the study directory was made: a directory this command created and that holds no finished
+  // run is removed again, so bad input leaves no partial output. Finished runs are kept for
+  // --resume.
+  std::error_code ec;
+  const bool out_existed = std::filesystem::exists(o.out, ec);
+  bench::StudyResult r;
+  try {
+    r = bench::run_study(settings, registry, scorer, ex);
+  } catch (const InputError&) {
+    bool finished_runs = false;
+    for (const auto& e : std::filesystem::directory_iterator(o.out + "/runs", ec))
+      finished_runs = finished_runs || e.path().extension() == ".json";
+    if (!out_existed && !finished_runs) std::filesystem::remove_all(o.out, ec);
+    throw;
+  }
   const std::string what = bench::study_kind_name(settings.kind);
   if (!r.complete) {
     const int sig = g_signal != 0 ? static_cast<int>(g_signal) : SIGINT;

@@ -252,6 +252,15 @@ TEST(BenchCli, PlainRefusalsExitTwo) {
   EXPECT_EQ(formbench(kSmall + " --shard 2/2 --out " + d + "/s", d, nullptr, &err), 2);
   EXPECT_EQ(formbench(kSmall + " --runs 0 --out " + d + "/r", d), 2);
   EXPECT_EQ(formbench("table3 --policy start --envs E9 --out " + d + "/e", d), 2);
+  // A policy built for N = 3 fails at the first N = 5 run, after the study directory was made;
+  // it was left behind with study.json and an empty runs/.
+  const std::string weights =
+      std::string(FORMBENCH_SOURCE_DIR) + "/tests/policy/fixtures/actor_2x16_tanh_n3.safetensors";
+  EXPECT_EQ(formbench("table3 --policy " + weights + " --n 5 --envs E1 --runs 1 --out " + d + "/w",
+                      d, nullptr, &err),
+            2);
+  EXPECT_NE(err.find("built for N = 3"), std::string::npos) << err;
+  EXPECT_FALSE(fs::exists(d + "/w"));
 }
 
 // CLI11 wrapped "--seed -1" to 2^64 - 1 and saturated seeds beyond 2^64 - 1, so distinct
