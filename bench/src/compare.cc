@@ -94,14 +94,23 @@ Comparison compare_summaries(const json& baseline, const std::string& baseline_s
                              const Tolerances& tolerances) {
   const json& base_metrics = metrics_of(baseline, baseline_source);
   const json& cur_metrics = metrics_of(current, current_source);
+  // An empty baseline would pass any current summary, and a repeated cell would silently
+  // compare only one of its copies.
+  require(!base_metrics.empty(),
+          baseline_source + ": \"metrics\" is empty (a baseline must hold at least one cell)");
   Comparison c;
 
   std::map<std::string, const json*> cur_cells;
-  for (const json& m : cur_metrics) cur_cells[cell_key(m, current_source)] = &m;
+  for (const json& m : cur_metrics) {
+    const std::string cell = cell_key(m, current_source);
+    require(cur_cells.emplace(cell, &m).second,
+            current_source + ": cell " + cell + " is listed twice in \"metrics\"");
+  }
   std::set<std::string> base_keys;
   for (const json& m : base_metrics) {
     const std::string cell = cell_key(m, baseline_source);
-    base_keys.insert(cell);
+    require(base_keys.insert(cell).second,
+            baseline_source + ": cell " + cell + " is listed twice in \"metrics\"");
     auto it = cur_cells.find(cell);
     if (it == cur_cells.end()) {
       c.missing.push_back(cell);

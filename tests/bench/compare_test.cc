@@ -83,10 +83,14 @@ TEST(Compare, ReadableDiffNamesTheMetricAndBothValues) {
 }
 
 TEST(Compare, MalformedInputsThrowInputErrorNamingTheSource) {
-  for (const char* text :
-       {R"([])", R"({"metrics": 3})", R"({"kind": "x"})",
-        R"({"metrics": [{"env": "table4", "n": 3}]})",
-        R"({"metrics": [{"method": "m", "env": "e", "n": 3, "l1_mean": "high"}]})"}) {
+  for (
+      const char* text :
+      {R"([])", R"({"metrics": 3})", R"({"kind": "x"})",
+       R"({"metrics": [{"env": "table4", "n": 3}]})",
+       R"({"metrics": [{"method": "m", "env": "e", "n": 3, "l1_mean": "high"}]})",
+       // An empty baseline passed every current summary; a repeated cell hid one copy.
+       R"({"metrics": []})",
+       R"({"metrics": [{"method": "m", "env": "e", "n": 3}, {"method": "m", "env": "e", "n": 3}]})"}) {
     const json bad = json::parse(text);
     try {
       compare_summaries(bad, "base.json", bad, "base.json", {});
