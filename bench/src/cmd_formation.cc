@@ -63,8 +63,14 @@ void add_baseline_commands(CLI::App& app, Action* action) {
     if (!o->svg.empty()) {
       std::vector<baselines::FormationPanel> panels;
       for (baselines::Method m : baselines::all_methods()) {
-        const std::vector<Vec2> f =
-            m == method ? rep.positions : baselines::make_formation(m, problem);
+        // The figure runs the other baselines too; their errors must still name the file.
+        std::vector<Vec2> f;
+        try {
+          f = m == method ? rep.positions : baselines::make_formation(m, problem);
+        } catch (const InputError& e) {
+          throw InputError(o->instance + ": --svg draws every baseline, and " +
+                           baselines::method_name(m) + " failed: " + e.what());
+        }
         panels.push_back({panel_title(m, evaluate_loads(inst.footprint, inst.com, f)), f});
       }
       const double radius = default_agent_radius(problem.n);

@@ -138,6 +138,16 @@ TEST(FormationCli, BadInstancesExitTwoNamingTheFile) {
   }
   const CliRun r = run_cli("formation --method ccvt");
   EXPECT_EQ(r.code, 2);
+  // --svg also runs ccvt, whose error ("CCVT: the CoM lies outside the footprint") did not name
+  // the file nor say why a random formation failed.
+  const std::string svg = temp_path("com_outside.svg");
+  const CliRun f = run_cli("formation --method random --instance " + com_outside + " --svg " + svg);
+  EXPECT_EQ(f.code, 2);
+  EXPECT_TRUE(f.out.empty()) << f.out;
+  EXPECT_NE(f.err.find(com_outside + ": --svg draws every baseline, and ccvt failed"),
+            std::string::npos)
+      << f.err;
+  EXPECT_TRUE(slurp(svg).empty());
 }
 
 }  // namespace
