@@ -252,6 +252,37 @@ TEST(BenchCli, PlainRefusalsExitTwo) {
   EXPECT_EQ(formbench(kSmall + " --shard 2/2 --out " + d + "/s", d, nullptr, &err), 2);
   EXPECT_EQ(formbench(kSmall + " --runs 0 --out " + d + "/r", d), 2);
   EXPECT_EQ(formbench("table3 --policy start --envs E9 --out " + d + "/e", d), 2);
+  // A policy built for N = 3 fails at the first N = 5 run, after the study directory was made;
+  // it was left behind with study.json and an empty runs/.
+  const std::string weights =
+      std::string(FORMBENCH_SOURCE_DIR) + "/tests/policy/fixtures/actor_2x16_tanh_n3.safetensors";
+  EXPECT_EQ(formbench("table3 --policy " + weights + " --n 5 --envs E1 --runs 1 --out " + d + "/w",
+                      d, nullptr, &err),
+            2);
+  EXPECT_NE(err.find("built for N = 3"), std::string::npos) << err;
+  EXPECT_FALSE(fs::exists(d + "/w"));
+}
+
+// CLI11 wrapped "--seed -1" to 2^64 - 1 and saturated seeds beyond 2^64 - 1, so distinct
+// seeds on the command line silently ran the same scenes.
+TEST(BenchCli, SeedsOutsideUnsigned64BitsAreRefused) {
+  const std::string d = fresh_test_dir();
+  std::string out, err;
+  for (const char* seed : {"-1", "18446744073709551616", "1e3"}) {
+    EXPECT_EQ(
+        formbench(std::string("scene --env E1 --n 3 --format json --seed ") + seed, d, &out, &err),
+        2)
+        << seed;
+    EXPECT_TRUE(out.empty()) << seed << ": " << out;
+    EXPECT_NE(err.find("--seed"), std::string::npos) << err;
+  }
+  EXPECT_EQ(formbench(kSmall + " --seed -1 --out " + d + "/neg", d), 2);
+  EXPECT_FALSE(fs::exists(d + "/neg"));
+  EXPECT_EQ(formbench("eval --policy scripted:load-feedback --env E1 --n 3 --runs 1 --seed -1", d),
+            2);
+  ASSERT_EQ(formbench("scene --env E1 --n 3 --format json --seed 18446744073709551615", d, &out),
+            0);
+  EXPECT_EQ(json::parse(out)["seed"].get<std::uint64_t>(), 18446744073709551615ull);
 }
 
 TEST(BenchCli, RenderWritesSvgFigures) {

@@ -110,6 +110,12 @@ TEST(Safetensors, CorruptionsNameTheTensorAndTheProblem) {
       InputError, "tensor 'w': data_offsets [16, 0] are reversed");
 }
 
+TEST(Safetensors, ADirectoryIsNamedAsOne) {
+  // It opened as an empty stream and was reported as "truncated: 0 bytes".
+  const std::string dir = ::testing::TempDir();
+  EXPECT_THROW_MSG(read_safetensors(dir), InputError, ": is a directory, not a file");
+}
+
 TEST(PolicyFile, ShapeMustMatchTheObservationDimension) {
   // N = 3 needs 3N + 27 = 36 inputs; 35 is rejected, naming the tensor.
   EXPECT_THROW_MSG(
@@ -128,6 +134,11 @@ TEST(PolicyFile, ShapeMustMatchTheObservationDimension) {
   f = small_policy_file(3, 36);
   f.metadata["hidden_sizes"] = "[5]";
   EXPECT_THROW_MSG(policy_from_safetensors(f, "w"), InputError, "hidden_sizes [5] does not match");
+  // An action range so large that the float actions overflow (they printed as null).
+  f = small_policy_file(3, 36);
+  f.metadata["u_range"] = "1e300";
+  EXPECT_THROW_MSG(policy_from_safetensors(f, "w"), InputError,
+                   "w: __metadata__ u_range '1e300' is not a number in (0, 1000");
   f = small_policy_file(3, 36);
   f.metadata.erase("n_agents");
   EXPECT_THROW_MSG(policy_from_safetensors(f, "w"), InputError, "lacks 'n_agents'");
@@ -171,6 +182,31 @@ TEST(PolicyFile, CliRejectsCorruptWeightsWithExitCode2) {
                            obs + " --format json");
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("\"actions\""), std::string::npos);
+}
+
+// Observations the float32 actor cannot represent printed null actions with exit 0, and an
+// empty "obs" printed no actions; both are bad input.
+TEST(PolicyFile, CliActRejectsObservationsBeyondFloatRangeAndEmptyObs) {
+  const std::string dir = ::testing::TempDir();
+  const std::string weights = fixture_path_for_test("actor_2x16_tanh_n3.safetensors");
+  const auto act = [&](const std::string& name, const std::string& obs_json) {
+    const std::string obs = dir + name;
+    std::ofstream(obs) << obs_json;
+    return run_command_for_test(std::string(FORMBENCH_BINARY) + " act --policy " + weights +
+                                " --obs " + obs + " --format json");
+  };
+  std::string row;
+  for (int k = 0; k < 36; ++k) row += std::string(k ? "," : "") + (k == 5 ? "1e300" : "0.1");
+  CommandResult r = act("policy_obs_huge.json", "{\"obs\": [[" + row + "]]}");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(r.out.empty()) << r.out;
+  EXPECT_NE(r.err.find("policy_obs_huge.json: row 0 holds a non-numeric value or one beyond float"),
+            std::string::npos)
+      << r.err;
+  r = act("policy_obs_empty.json", "{\"obs\": []}");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(r.out.empty()) << r.out;
+  EXPECT_NE(r.err.find("policy_obs_empty.json: \"obs\" has no rows"), std::string::npos) << r.err;
 }
 
 }  // namespace
