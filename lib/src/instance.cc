@@ -25,9 +25,19 @@ double number(const json& j, const std::string& source, const std::string& where
   return v;
 }
 
+// Coordinates are metres; beyond this magnitude sums of squares over a team overflow or lose
+// every significant digit (the load model and the MILP's exact bounds), so they are refused.
+constexpr double kMaxCoordinate = 1e9;
+
+double coordinate(const json& j, const std::string& source, const std::string& where) {
+  const double v = number(j, source, where);
+  if (std::abs(v) > kMaxCoordinate) fail(source, where + " is out of range (|value| > 1e9)");
+  return v;
+}
+
 Vec2 point(const json& j, const std::string& source, const std::string& where) {
   if (!j.is_array() || j.size() != 2) fail(source, where + " must be an [x, y] pair");
-  return {number(j[0], source, where + "[0]"), number(j[1], source, where + "[1]")};
+  return {coordinate(j[0], source, where + "[0]"), coordinate(j[1], source, where + "[1]")};
 }
 
 Ring ring(const json& j, const std::string& source, const std::string& where) {
@@ -55,8 +65,8 @@ Footprint parse_footprint(const json& j, const std::string& source) {
         const std::string w = "footprint.rectangles[" + std::to_string(i) + "]";
         if (!rs[i].is_array() || rs[i].size() != 4)
           fail(source, w + " must be [xmin, ymin, xmax, ymax]");
-        rects.push_back({number(rs[i][0], source, w), number(rs[i][1], source, w),
-                         number(rs[i][2], source, w), number(rs[i][3], source, w)});
+        rects.push_back({coordinate(rs[i][0], source, w), coordinate(rs[i][1], source, w),
+                         coordinate(rs[i][2], source, w), coordinate(rs[i][3], source, w)});
       }
       return Footprint::from_rectangles(rects);
     }

@@ -92,7 +92,12 @@ LoadResult evaluate_loads(const Footprint& footprint, Vec2 com, const std::vecto
   // perfect formation scores 2 - 2e-8 against tau_s = 2); a slack far below any real load
   // difference keeps the paper's criterion reachable.
   r.success = r.all_inside && r.s_load >= r.tau_s - kThresholdSlack;
-  r.strict_success = r.all_inside && r.max_load_diff <= s.max_load_difference;
+  // A load vector that does not carry the weight (normalised sum far from 1, as when the
+  // decomposition degenerates) is never a success, whatever its spread.
+  double normalised_sum = 0;
+  for (double v : r.loads) normalised_sum += v;
+  r.strict_success = r.all_inside && r.max_load_diff <= s.max_load_difference &&
+                     std::abs(normalised_sum - 1.0) <= 1e-6;
   return r;
 }
 

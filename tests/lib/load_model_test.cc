@@ -70,6 +70,18 @@ TEST(Loads, OneRobotAtTheComSucceeds) {
   EXPECT_NEAR(evaluate_loads(square(1.0), {0.1, 0.1}, {{0.5, 0.1}}).loads[0], 1.0, 1e-6);
 }
 
+TEST(Loads, AVectorThatCarriesNothingIsNeverAStrictSuccess) {
+  // A CoM so far away that the rank threshold drops the row of ones: the loads no longer sum to
+  // the weight, and a zero spread must not read as a balanced formation.
+  const LoadResult r =
+      evaluate_loads(square(1.0), {1e300, 1e300}, {{0.1, 0.1}, {-0.2, 0.3}, {0.4, -0.5}});
+  double sum = 0;
+  for (double l : r.loads) sum += l;
+  EXPECT_GT(std::abs(sum - 1.0), 1e-6);
+  EXPECT_FALSE(r.strict_success);
+  EXPECT_FALSE(r.success);
+}
+
 TEST(Loads, NoRobotInsideGivesZero) {
   const LoadResult r = evaluate_loads(square(0.1), {0, 0}, {{0.5, 0.5}, {-0.6, 0.2}, {0.9, -0.9}});
   EXPECT_EQ(r.num_inside, 0);
