@@ -2,6 +2,8 @@
 // fixtures, checking error messages.
 #pragma once
 
+#include <unistd.h>
+
 #include <array>
 #include <cstdio>
 #include <fstream>
@@ -28,7 +30,9 @@ inline std::string read_text_file_for_test(const std::string& path) {
 // Runs a shell command, capturing stdout and stderr (stderr through a temporary file).
 inline CommandResult run_command_for_test(const std::string& cmd) {
   static int counter = 0;
-  const std::string err_path = ::testing::TempDir() + "policy_cmd_err_" + std::to_string(++counter);
+  // ctest runs each test as its own process, several at once: the pid keeps their files apart.
+  const std::string err_path = ::testing::TempDir() + "policy_cmd_err_" +
+                               std::to_string(::getpid()) + "_" + std::to_string(++counter);
   CommandResult r;
   FILE* p = popen((cmd + " 2>" + err_path).c_str(), "r");
   if (!p) return r;
