@@ -48,6 +48,15 @@ nlohmann::json result_json(const Instance& inst, const milp::FormationResult& r)
   return j;
 }
 
+// "rect,star" -> the benchmark footprint shapes (InputError on an unknown name).
+std::vector<milp::InstanceShape> parse_shape_list(const std::string& list) {
+  std::vector<milp::InstanceShape> shapes;
+  std::stringstream ss(list);
+  std::string s;
+  while (std::getline(ss, s, ',')) shapes.push_back(milp::parse_instance_shape(s));
+  return shapes;
+}
+
 std::vector<int> parse_int_list(const std::string& s, const std::string& what) {
   std::vector<int> out;
   std::stringstream ss(s);
@@ -189,12 +198,7 @@ void add_milp_commands(CLI::App& app, Action* action) {
     on_run(cmd, action, [o]() {
       const std::vector<int> ns = parse_int_list(o->ns, "--n");
       require(o->instances >= 1, "--instances must be at least 1");
-      std::vector<milp::InstanceShape> shapes;
-      {
-        std::stringstream ss(o->shapes);
-        std::string s;
-        while (std::getline(ss, s, ',')) shapes.push_back(milp::parse_instance_shape(s));
-      }
+      const std::vector<milp::InstanceShape> shapes = parse_shape_list(o->shapes);
       milp::Settings settings = milp::default_settings();
       settings.time_limit_s = o->time_limit;
       std::ostringstream csv;
@@ -293,12 +297,7 @@ void add_milp_commands(CLI::App& app, Action* action) {
     on_run(cmd, action, [o]() {
       const std::vector<int> ns = parse_int_list(o->ns, "--n");
       require(o->instances >= 1, "--instances must be at least 1");
-      std::vector<milp::InstanceShape> shapes;
-      {
-        std::stringstream ss(o->shapes);
-        std::string s;
-        while (std::getline(ss, s, ',')) shapes.push_back(milp::parse_instance_shape(s));
-      }
+      const std::vector<milp::InstanceShape> shapes = parse_shape_list(o->shapes);
       milp::PolishSettings ps;
       ps.milp.spacing_facets = o->facets;
       nlohmann::json rows = nlohmann::json::array();
