@@ -7,6 +7,11 @@ pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 add_library(formbench_milp
   src/dual_simplex.cc
   src/formation.cc
+  src/search.cc
+  src/node_lp.cc
+  src/branching.cc
+  src/certification.cc
+  src/debug_solution.cc
   src/exact.cc
   src/export.cc
   src/cbc.cc

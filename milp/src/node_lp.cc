@@ -1,0 +1,56 @@
+#include "node_lp.h"
+
+#include <cmath>
+
+namespace formbench::milp::detail {
+
+LpProblem to_dense(const LpData<double>& d) {
+  LpProblem p;
+  const int rows = static_cast<int>(d.rows.size());
+  p.a = Eigen::MatrixXd::Zero(rows, d.cols);
+  for (int r = 0; r < rows; ++r)
+    for (const auto& [c, v] : d.rows[r]) p.a(r, c) += v;
+  p.cost = Eigen::VectorXd::Ones(d.cols);
+  p.col_lower = Eigen::Map<const Eigen::VectorXd>(d.col_lo.data(), d.cols);
+  p.col_upper = Eigen::Map<const Eigen::VectorXd>(d.col_hi.data(), d.cols);
+  p.row_lower.resize(rows);
+  p.row_upper.resize(rows);
+  for (int r = 0; r < rows; ++r) {
+    p.row_lower[r] = d.row_lo_inf[r] ? -HUGE_VAL : d.row_lo[r];
+    p.row_upper[r] = d.row_hi_inf[r] ? HUGE_VAL : d.row_hi[r];
+  }
+  return p;
+}
+
+std::vector<Vec2> targets_of(const Model& m, const Eigen::VectorXd& x) {
+  std::vector<Vec2> t(m.n);
+  for (int i = 0; i < m.n; ++i)
+    t[i] = {m.anchor[i].x + x[col_a(i, 0)] - x[col_b(i, 0)],
+            m.anchor[i].y + x[col_a(i, 1)] - x[col_b(i, 1)]};
+  return t;
+}
+
+LpStatus solve_node_lp(const Model& m, const std::vector<Decision>& dec, const Basis* parent,
+                       int parent_rows, const LpSettings& lps, LpResult* out, int* rows,
+                       long* iterations) {
+  const LpData<double> data = build_lp<double>(m, dec);
+  *rows = static_cast<int>(data.rows.size());
+  if (data.empty) {
+    out->status = LpStatus::kInfeasible;
+    out->row_dual.resize(0);
+    return LpStatus::kInfeasible;
+  }
+  const LpProblem p = to_dense(data);
+  Basis warm;
+  if (parent) warm = extend_basis(*parent, data.cols, parent_rows, *rows);
+  *out = solve_lp(p, parent ? &warm : nullptr, lps);
+  if (out->status == LpStatus::kNumericalTrouble || out->status == LpStatus::kIterationLimit) {
+    *iterations += out->iterations;
+    *out = solve_lp(p, nullptr, lps);  // cold retry
+  }
+  *iterations += out->iterations;
+  if (out->status == LpStatus::kOptimal) out->objective += data.offset;
+  return out->status;
+}
+
+}  // namespace formbench::milp::detail

@@ -1,0 +1,26 @@
+// The LP of a branch-and-bound node: built from the model and the node's decisions, solved by
+// the dual simplex warm-started from the parent's basis.
+#pragma once
+
+#include <vector>
+
+#include "formbench/milp/dual_simplex.h"
+#include "model.h"
+
+namespace formbench::milp::detail {
+
+// The LpData as the dual simplex's dense problem (cost 1 on every column).
+LpProblem to_dense(const LpData<double>& d);
+
+// Targets (X_i, Y_i) of the LP point x.
+std::vector<Vec2> targets_of(const Model& m, const Eigen::VectorXd& x);
+
+// Solves the LP of decisions, warm-started from a parent's basis (parent_rows rows). On
+// return *out holds the node's LP (objective includes the constant offset) and *rows its row
+// count; kInfeasible also for empty boxes (then out->row_dual is empty). LP iterations are
+// added to *iterations. A failed warm solve is retried cold.
+LpStatus solve_node_lp(const Model& m, const std::vector<Decision>& dec, const Basis* parent,
+                       int parent_rows, const LpSettings& lps, LpResult* out, int* rows,
+                       long* iterations);
+
+}  // namespace formbench::milp::detail

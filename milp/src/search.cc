@@ -1,0 +1,159 @@
+// BranchAndBound::run(): the loop that ties the search's parts together (search.h lists them).
+#include "search.h"
+
+#include <algorithm>
+
+#include "branching.h"
+#include "certification.h"
+#include "debug_solution.h"
+#include "node_lp.h"
+#include "node_queue.h"
+#include "search_api.h"
+
+namespace formbench::milp::detail {
+
+std::vector<Decision> SearchState::path(long id) const {
+  std::vector<Decision> d;
+  for (long k = id; records[k].parent >= 0; k = records[k].parent)
+    for (auto it = records[k].decisions.rbegin(); it != records[k].decisions.rend(); ++it)
+      d.push_back(*it);
+  std::reverse(d.begin(), d.end());
+  return d;
+}
+
+long SearchState::add_record(long parent, std::vector<Decision> decisions) {
+  const int depth = parent < 0 ? 0 : records[parent].depth + 1;
+  records.push_back({parent, std::move(decisions), depth});
+  open.emplace_back();
+  return static_cast<long>(records.size()) - 1;
+}
+
+namespace {
+
+class BranchAndBound {
+ public:
+  BranchAndBound(const Instance& inst, const Settings& s, const Clock& clock)
+      : st_(inst, s, clock) {
+    st_.model = make_model(inst, static_cast<int>(s.spacing_facets));
+  }
+  FormationResult run();
+
+ private:
+  bool admit(long id, const std::vector<Decision>& dec, LpResult& lp, LpStatus status, int rows);
+  // Branches on the open node id (taken out of st_.open); children are queued, the best one
+  // is the dive's next node.
+  void branch(long id, const std::vector<Decision>& dec, const OpenNode& node);
+
+  SearchState st_;
+  NodeQueue queue_;
+};
+
+// Registers an evaluated node: prunes it, takes it as incumbent, or keeps it open. Returns
+// true when the node stays open.
+bool BranchAndBound::admit(long id, const std::vector<Decision>& dec, LpResult& lp, LpStatus status,
+                           int rows) {
+  if (status == LpStatus::kInfeasible) {
+    debug_prune(st_, dec, true, HUGE_VAL);
+    close_leaf(st_, dec, lp.row_dual, true);
+    return false;
+  }
+  if (status != LpStatus::kOptimal) {
+    st_.trouble = true;
+    return false;
+  }
+  if (lp.objective >= st_.incumbent.value - st_.prune_tolerance()) {
+    debug_prune(st_, dec, false, lp.objective);
+    close_leaf(st_, dec, lp.row_dual, false);
+    return false;
+  }
+  const std::vector<Vec2> q = targets_of(st_.model, lp.x);
+  const Branching b = find_violation(st_.model, dec, q, st_.s.feasibility_tolerance);
+  if (b.i < 0) {
+    st_.incumbent = {lp.objective, dec, lp.x, lp.basis, rows};
+    close_leaf(st_, dec, lp.row_dual, false);
+    return false;
+  }
+  auto node = std::make_unique<OpenNode>();
+  node->bound = lp.objective;
+  node->basis = std::move(lp.basis);
+  node->rows = rows;
+  node->x = std::move(lp.x);
+  node->dual = std::move(lp.row_dual);
+  node->violations = b.count;
+  st_.open[id] = std::move(node);
+  return true;
+}
+
+void BranchAndBound::branch(long id, const std::vector<Decision>& dec, const OpenNode& node) {
+  const std::vector<Vec2> q = targets_of(st_.model, node.x);
+  Branching b = find_violation(st_.model, dec, q, st_.s.feasibility_tolerance);
+  if (b.kind == Decision::kSpacing && st_.s.strong_branching_candidates > 1)
+    strong_branching(st_, dec, node, q, &b);
+  long best_child = -1;
+  for (const Decision& c : children_of(st_.model, b)) {
+    std::vector<Decision> cdec = dec;
+    cdec.push_back(c);
+    const long cid = st_.add_record(id, {c});
+    ++st_.nodes;
+    LpResult lp;
+    int rows = 0;
+    const LpStatus status = solve_node_lp(st_.model, cdec, &node.basis, node.rows, st_.s.lp, &lp,
+                                          &rows, &st_.lp_iterations);
+    if (!admit(cid, cdec, lp, status, rows)) continue;
+    const OpenNode& on = *st_.open[cid];
+    if (best_child < 0 || on.bound < st_.open[best_child]->bound - 1e-12 ||
+        (on.bound <= st_.open[best_child]->bound + 1e-12 &&
+         on.violations < st_.open[best_child]->violations))
+      best_child = cid;
+    queue_.push(on.bound, cid);
+  }
+  queue_.set_dive(best_child);
+}
+
+FormationResult BranchAndBound::run() {
+  debug_start(st_);
+  st_.add_record(-1, {});
+  st_.nodes = 1;
+  {
+    LpResult lp;
+    int rows = 0;
+    const LpStatus status =
+        solve_node_lp(st_.model, {}, nullptr, 0, st_.s.lp, &lp, &rows, &st_.lp_iterations);
+    if (admit(0, {}, lp, status, rows)) queue_.push(st_.open[0]->bound, 0);
+  }
+  SolveStatus stop = SolveStatus::kOptimal;
+  while (!queue_.empty()) {
+    const long id = queue_.pop();
+    if (!st_.open[id]) continue;  // taken by a dive already
+    const std::vector<Decision> dec = st_.path(id);
+    if (st_.open[id]->bound >= st_.incumbent.value - st_.prune_tolerance()) {
+      debug_prune(st_, dec, false, st_.open[id]->bound);
+      close_leaf(st_, dec, st_.open[id]->dual, false);
+      st_.open[id].reset();
+      continue;
+    }
+    if (st_.out_of_time() || static_cast<double>(st_.nodes) >= st_.s.node_limit) {
+      stop = st_.out_of_time() ? SolveStatus::kTimeLimit : SolveStatus::kNodeLimit;
+      break;
+    }
+    const std::unique_ptr<OpenNode> node = std::move(st_.open[id]);
+    branch(id, dec, *node);
+  }
+  double bound = st_.incumbent.value;
+  for (const auto& on : st_.open)
+    if (on) bound = std::min(bound, on->bound);
+  FormationResult res = finish_result(st_, stop, bound);
+  debug_finish(st_, res.status, res.objective);
+  res.debug_violations = st_.debug_violations;
+  res.debug_message = st_.debug_message;
+  return res;
+}
+
+}  // namespace
+
+FormationResult run_search(const Instance& inst, const Settings& s, const Clock& clock) {
+  BranchAndBound bb(inst, s, clock);
+  return bb.run();
+}
+
+}  // namespace formbench::milp::detail

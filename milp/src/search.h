@@ -1,0 +1,90 @@
+// The branch-and-bound's shared state. The search is split into parts that each read and
+// change this state through a narrow interface, as HiGHS's mip/ or SCIP's plugins:
+//   node_lp.h       the LP of a node (build, warm-started solve, targets)
+//   node_queue.h    open nodes: best bound first, with the dive's next node in front
+//   branching.h     what a node violates, which disjunction to split, the children
+//   heuristics.h    primal heuristics (the optimal-face depth-first search)
+//   propagation.h   reduced-cost bound tightening at the root and at every node
+//   certification.h safe bounds of closed leaves and the exact final answer
+//   debug_solution.h the debug-solution mode's checks
+// search.cc ties them together in BranchAndBound::run(), a short loop.
+#pragma once
+
+#include <chrono>
+#include <cmath>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "formbench/milp/formation.h"
+#include "model.h"
+
+namespace formbench::milp::detail {
+
+// Every node keeps its parent and own decisions (the path is rebuilt on demand); open nodes
+// also keep their LP solution and basis for branching and warm starts.
+struct NodeRecord {
+  long parent;
+  std::vector<Decision> decisions;  // the branching decision, then any bound tightenings
+  int depth;
+};
+
+struct OpenNode {
+  double bound;
+  Basis basis;
+  int rows;
+  Eigen::VectorXd x;
+  Eigen::VectorXd dual;
+  int violations;
+};
+
+// The incumbent: the best formation found, as the leaf's decisions and LP data.
+struct Incumbent {
+  double value = HUGE_VAL;
+  std::vector<Decision> path;
+  Eigen::VectorXd x;
+  Basis basis;
+  int rows = 0;
+};
+
+// Wall clock of one call, started when the call starts (model building included).
+class Clock {
+ public:
+  Clock() : t0_(std::chrono::steady_clock::now()) {}
+  double elapsed() const {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
+  }
+
+ private:
+  std::chrono::steady_clock::time_point t0_;
+};
+
+struct SearchState {
+  SearchState(const Instance& inst, const Settings& s, const Clock& clock)
+      : inst(inst), s(s), clock(clock) {}
+  const Instance& inst;
+  const Settings& s;
+  const Clock& clock;
+  Model model;
+  std::vector<NodeRecord> records;
+  std::vector<std::unique_ptr<OpenNode>> open;
+  Incumbent incumbent;
+  double safe_bound = HUGE_VAL;  // minimum of the closed leaves' safe bounds
+  long nodes = 0;
+  long lp_iterations = 0;
+  bool trouble = false;  // some node LP failed numerically
+  long debug_violations = 0;
+  std::string debug_message;
+  double debug_objective = HUGE_VAL;
+
+  double prune_tolerance() const {
+    return std::max(s.absolute_gap, s.relative_gap * std::fabs(incumbent.value));
+  }
+  bool out_of_time() const { return clock.elapsed() > s.time_limit_s; }
+  // The decisions from the root to node id.
+  std::vector<Decision> path(long id) const;
+  // Appends a node record with its decisions; returns its id.
+  long add_record(long parent, std::vector<Decision> decisions);
+};
+
+}  // namespace formbench::milp::detail
