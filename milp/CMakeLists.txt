@@ -12,6 +12,9 @@ add_library(formbench_milp
   src/branching.cc
   src/certification.cc
   src/debug_solution.cc
+  src/heuristics.cc
+  src/cuts.cc
+  src/propagation.cc
   src/exact.cc
   src/export.cc
   src/cbc.cc

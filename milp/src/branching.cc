@@ -41,6 +41,13 @@ double region_violation(const Region& r, Vec2 q) {
 }
 
 bool decision_holds(const Model& m, const Decision& d, const std::vector<Vec2>& q, double tol) {
+  if (d.kind == Decision::kColumnBound) {
+    // The formation's cheapest columns: a = max(0, X - m), b = max(0, m - X).
+    const int i = d.i / 4, c = (d.i % 4) / 2;
+    const double dev = (c == 0 ? q[i].x - m.anchor[i].x : q[i].y - m.anchor[i].y);
+    const double v = d.i % 2 == 0 ? std::max(0.0, dev) : std::max(0.0, -dev);
+    return d.j == 0 ? v <= d.v + tol : v >= d.v - tol;
+  }
   if (d.kind == Decision::kRegion) return region_violation(m.regions[d.k], q[d.i]) <= tol;
   if (d.kind == Decision::kOuter) return region_violation(m.outer_pieces[d.k], q[d.i]) <= tol;
   if (d.kind == Decision::kHoleEdge) {

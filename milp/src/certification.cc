@@ -34,7 +34,10 @@ FormationResult finish_result(SearchState& st, SolveStatus stop, double bound) {
   res.bound = bound;
   if (inc.value == HUGE_VAL) return res;
   ExactSolution ex;
-  if (s.certify) {
+  // After a time limit the answer cannot be certified anyway; the exact re-solve is skipped
+  // once the time is spent, so the limit covers it (the targets are then the LP's).
+  const bool exact = s.certify && !(stop == SolveStatus::kTimeLimit && st.out_of_time());
+  if (exact) {
     ex = certify_incumbent(st.model, st.inst, inc.path, inc.basis, inc.rows, inc.x,
                            s.feasibility_tolerance, s.lp);
     if (ex.lp_iterations > 0) st.lp_iterations += ex.lp_iterations;

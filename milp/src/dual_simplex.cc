@@ -221,16 +221,48 @@ class Solver {
     return true;
   }
 
+  // B^-1 from the block structure of the basis: with S the basic columns and R1 the rows whose
+  // logical is nonbasic (|S| = |R1| = k), B z = b gives A[R1, S] z_S = b_R1 and, for a basic
+  // logical of row t, z_t = A[t, S] z_S - b_t. Only the k x k block is factored (k is the
+  // number of tight rows, usually far below m), and B^-1 is assembled from its inverse.
   bool factor() {
     if (m_ == 0) {
       binv_.resize(0, 0);
       return true;
     }
-    Eigen::MatrixXd bm(m_, m_);
-    for (int r = 0; r < m_; ++r) bm.col(r) = column(head_[r]);
-    Eigen::FullPivLU<Eigen::MatrixXd> lu(bm);
-    if (!lu.isInvertible() || lu.rcond() < 1e-12) return false;
-    binv_ = lu.inverse();
+    sp_.clear();
+    r1_.clear();
+    logical_basic_.assign(m_, 0);
+    for (int r = 0; r < m_; ++r) {
+      if (head_[r] < n_)
+        sp_.push_back(r);
+      else
+        logical_basic_[head_[r] - n_] = 1;
+    }
+    for (int t = 0; t < m_; ++t)
+      if (!logical_basic_[t]) r1_.push_back(t);
+    const int k = static_cast<int>(sp_.size());
+    if (static_cast<int>(r1_.size()) != k) return false;
+    binv_.setZero(m_, m_);
+    if (k > 0) {
+      a11_.resize(k, k);
+      for (int p = 0; p < k; ++p)
+        for (int q = 0; q < k; ++q) a11_(q, p) = p_.a(r1_[q], head_[sp_[p]]);
+      Eigen::FullPivLU<Eigen::MatrixXd> lu(a11_);
+      if (!lu.isInvertible() || lu.rcond() < 1e-12) return false;
+      inv11_ = lu.inverse();  // z_S = inv11_ * b_R1
+      as_.resize(m_, k);
+      for (int p = 0; p < k; ++p) as_.col(p) = p_.a.col(head_[sp_[p]]);
+      m21_.noalias() = as_ * inv11_;  // row t: A[t, S] A11^-1
+      for (int p = 0; p < k; ++p)
+        for (int q = 0; q < k; ++q) binv_(sp_[p], r1_[q]) = inv11_(p, q);
+    }
+    for (int r = 0; r < m_; ++r) {
+      if (head_[r] < n_) continue;
+      const int t = head_[r] - n_;
+      for (int q = 0; q < k; ++q) binv_(r, r1_[q]) = m21_(t, q);
+      binv_(r, t) = -1.0;
+    }
     return true;
   }
 
@@ -294,7 +326,10 @@ class Solver {
   Eigen::MatrixXd binv_;
   Eigen::VectorXd y_, xb_;
   std::vector<double> d_, alpha_;
-  std::vector<char> stuck_;  // fixed basic variables no pivot can remove
+  std::vector<char> stuck_;   // fixed basic variables no pivot can remove
+  std::vector<int> sp_, r1_;  // factor(): positions of basic columns, rows of nonbasic logicals
+  std::vector<char> logical_basic_;
+  Eigen::MatrixXd a11_, inv11_, as_, m21_;
 };
 
 }  // namespace

@@ -2,6 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
+
+#include <gmpxx.h>
 
 #include "formbench/lib/error.h"
 #include "model.h"
@@ -28,6 +33,13 @@ const std::vector<OptionInfo>& settings_table() {
        64.0, 4.0, &Settings::spacing_facets},
       {"strong-branching", "spacing pairs tried by strong branching at each node (1: none)", 1.0,
        100.0, 4.0, &Settings::strong_branching_candidates},
+      {"face-search-nodes",
+       "LP solves of the optimal-face search before the tree search (0: none), an integer", 0.0,
+       1e7, 1000.0, &Settings::face_search_nodes},
+      {"reduced-cost-tightening",
+       "1: reduced-cost bound tightening at every node with an incumbent, 0: none", 0.0, 1.0, 1.0,
+       &Settings::reduced_cost_tightening},
+      {"hull-cuts", "1: root cuts q_i in conv(F), 0: none", 0.0, 1.0, 1.0, &Settings::hull_cuts},
       {"feasibility-tolerance", "violation (metres) below which an LP point is accepted", 1e-12,
        1e-4, 1e-9, &Settings::feasibility_tolerance},
   };
@@ -43,6 +55,11 @@ void validate_settings(const Settings& s) {
   }
   require(s.strong_branching_candidates == std::floor(s.strong_branching_candidates),
           "option --strong-branching must be an integer");
+  require(s.face_search_nodes == std::floor(s.face_search_nodes),
+          "option --face-search-nodes must be an integer");
+  require(s.reduced_cost_tightening == std::floor(s.reduced_cost_tightening) &&
+              s.hull_cuts == std::floor(s.hull_cuts),
+          "options --reduced-cost-tightening and --hull-cuts must be 0 or 1");
   require(s.spacing_facets == std::floor(s.spacing_facets),
           "option --spacing-facets must be an integer");
 }
@@ -64,6 +81,36 @@ std::string status_name(SolveStatus s) {
 }
 
 namespace detail {
+
+// Convex hull by Andrew's monotone chain with orientation tests in rationals (exact for double
+// input), counter-clockwise, collinear vertices dropped: every input point lies exactly on the
+// inner side of (or on) every edge.
+Ring exact_convex_hull(Ring pts) {
+  std::sort(pts.begin(), pts.end(),
+            [](Vec2 a, Vec2 b) { return a.x < b.x || (a.x == b.x && a.y < b.y); });
+  pts.erase(
+      std::unique(pts.begin(), pts.end(), [](Vec2 a, Vec2 b) { return a.x == b.x && a.y == b.y; }),
+      pts.end());
+  if (pts.size() < 3) return pts;
+  auto turns_left = [](Vec2 o, Vec2 a, Vec2 b) {
+    const mpq_class ox(o.x), oy(o.y);
+    return (mpq_class(a.x) - ox) * (mpq_class(b.y) - oy) -
+               (mpq_class(a.y) - oy) * (mpq_class(b.x) - ox) >
+           0;
+  };
+  Ring hull(2 * pts.size());
+  size_t k = 0;
+  for (size_t i = 0; i < pts.size(); ++i) {
+    while (k >= 2 && !turns_left(hull[k - 2], hull[k - 1], pts[i])) --k;
+    hull[k++] = pts[i];
+  }
+  for (size_t i = pts.size() - 1, t = k + 1; i > 0; --i) {
+    while (k >= t && !turns_left(hull[k - 2], hull[k - 1], pts[i - 1])) --k;
+    hull[k++] = pts[i - 1];
+  }
+  hull.resize(k - 1);
+  return hull;
+}
 
 Model make_model(const Instance& inst, int k_facets) {
   Model m;
@@ -101,6 +148,7 @@ Model make_model(const Instance& inst, int k_facets) {
           m.hole_pieces.push_back(piece);
     }
   }
+  m.hull = exact_convex_hull(inst.footprint.outer());
   for (const Vec2& p : m.start)
     m.anchor.push_back(
         {std::clamp(p.x, m.bbox.min.x, m.bbox.max.x), std::clamp(p.y, m.bbox.min.y, m.bbox.max.y)});
@@ -109,8 +157,26 @@ Model make_model(const Instance& inst, int k_facets) {
 
 }  // namespace detail
 
+namespace {
+// The search allocates and frees many small dense matrices; with glibc's default thresholds
+// each free near the top of the heap returns memory to the kernel (brk, TLB flushes) and the
+// next allocation faults it back in (issue 13: 0.62 s of system time in a 1.75 s run). Raising
+// the trim and mmap thresholds once keeps that memory in the process.
+void keep_freed_memory() {
+#if defined(__GLIBC__)
+  static const bool done = [] {
+    mallopt(M_TRIM_THRESHOLD, 512 << 20);
+    mallopt(M_MMAP_THRESHOLD, 64 << 20);
+    return true;
+  }();
+  (void)done;
+#endif
+}
+}  // namespace
+
 FormationResult closest_balanced_formation(const Instance& instance, const Settings& settings) {
   const detail::Clock clock;
+  keep_freed_memory();
   FormationResult res;
   try {
     validate_settings(settings);

@@ -36,6 +36,11 @@ struct Model {
   // Outward normals of the K-facet spacing polygon: pair (i, j) is apart along facet k when
   // n_k . (q_i - q_j) >= s. K = 4 is L-infinity, in the order +x, -x, +y, -y.
   std::vector<Vec2> facets;
+  // Convex hull of F (counter-clockwise, computed with exact orientation tests, so every vertex
+  // of F lies exactly on its inner side) and the root cuts "q_i in hull" chosen by the root's
+  // cut loop (cuts.h): (robot, hull edge), rows of every node LP after the centroid rows.
+  Ring hull;
+  std::vector<std::pair<int, int>> hull_cuts;
   // The offset m of X = m + a - b: the start clamped into the bounding box (fixed per model).
   std::vector<Vec2> anchor;
 };
@@ -59,12 +64,20 @@ inline std::vector<Vec2> spacing_normals(int k_facets) {
 
 Model make_model(const Instance& inst, int k_facets = 4);
 
+// Convex hull of pts, counter-clockwise, collinear vertices dropped, with exact orientation
+// tests: every point of pts lies exactly on the inner side of (or on) every edge.
+Ring exact_convex_hull(Ring pts);
+
 // A branching decision: robot i in region k; robot i in outer piece k (kOuter); robot i on the
 // outer side of edge j of hole piece k (kHoleEdge); or pair (i, j) apart along facet k
 // (n_k . (q_i - q_j) >= s; for K = 4: X_i - X_j, X_j - X_i, Y_i - Y_j, Y_j - Y_i >= s).
+// kColumnBound is a bound on one LP column (not a disjunction): column i's upper bound (j = 0)
+// or lower bound (j = 1) becomes v. Propagation (reduced-cost tightening) and the optimal-face
+// heuristic add them.
 struct Decision {
-  enum Kind : int { kRegion, kSpacing, kOuter, kHoleEdge } kind;
+  enum Kind : int { kRegion, kSpacing, kOuter, kHoleEdge, kColumnBound } kind;
   int i, j, k;
+  double v = 0;
 };
 
 // Column layout: robot i, coordinate c (0 x, 1 y): a at 4i+2c, b at 4i+2c+1, X = m + a - b.
@@ -82,13 +95,12 @@ struct LpData {
   bool empty = false;  // some X interval is empty: the node is infeasible by its bounds
 };
 
-// Slanted edges of a convex counter-clockwise ring as rows  nx X + ny Y >= h.
+// Edge e of a convex counter-clockwise ring as the row  nx X + ny Y >= h  of robot i.
 template <class T>
-void add_ring_rows(const Ring& ring, int i, const Model& m, T margin, LpData<T>* lp) {
+void add_edge_row(const Ring& ring, size_t e, int i, const Model& m, T margin, LpData<T>* lp) {
   const size_t k = ring.size();
-  for (size_t e = 0; e < k; ++e) {
+  {
     const Vec2 p = ring[e], q = ring[(e + 1) % k];
-    if (p.x == q.x || p.y == q.y) continue;
     // Inside is to the left: -(qy-py) X + (qx-px) Y >= -(qy-py) px + (qx-px) py.
     const T nx = -(T(q.y) - T(p.y)), ny = T(q.x) - T(p.x);
     const T h = nx * T(p.x) + ny * T(p.y);
@@ -100,6 +112,16 @@ void add_ring_rows(const Ring& ring, int i, const Model& m, T margin, LpData<T>*
     lp->row_hi.push_back(T(0));
     lp->row_lo_inf.push_back(false);
     lp->row_hi_inf.push_back(true);
+  }
+}
+
+// Slanted edges of a convex counter-clockwise ring as rows  nx X + ny Y >= h.
+template <class T>
+void add_ring_rows(const Ring& ring, int i, const Model& m, T margin, LpData<T>* lp) {
+  for (size_t e = 0; e < ring.size(); ++e) {
+    const Vec2 p = ring[e], q = ring[(e + 1) % ring.size()];
+    if (p.x == q.x || p.y == q.y) continue;
+    add_edge_row(ring, e, i, m, margin, lp);
   }
 }
 
@@ -128,6 +150,7 @@ LpData<T> build_lp(const Model& m, const std::vector<Decision>& decisions, T mar
   }
   lp.col_lo.resize(lp.cols);
   lp.col_hi.resize(lp.cols);
+  bool column_bounds = false;
   for (int i = 0; i < m.n; ++i) {
     const double pc[2] = {m.start[i].x, m.start[i].y};
     const double mc[2] = {m.anchor[i].x, m.anchor[i].y};
@@ -155,6 +178,20 @@ LpData<T> build_lp(const Model& m, const std::vector<Decision>& decisions, T mar
       }
     }
   }
+  for (const Decision& d : decisions) {
+    if (d.kind != Decision::kColumnBound) continue;
+    column_bounds = true;
+    if (d.j == 0)
+      lp.col_hi[d.i] = std::min<T>(lp.col_hi[d.i], T(d.v));
+    else
+      lp.col_lo[d.i] = std::max<T>(lp.col_lo[d.i], T(d.v));
+  }
+  if (column_bounds)
+    for (int c = 0; c < lp.cols; ++c)
+      if (lp.col_lo[c] > lp.col_hi[c]) {
+        lp.empty = true;
+        lp.col_lo[c] = lp.col_hi[c];
+      }
   // Centroid rows: sum_i (a - b) = N c - sum_i m.
   for (int c = 0; c < 2; ++c) {
     std::vector<std::pair<int, T>> row;
@@ -170,7 +207,9 @@ LpData<T> build_lp(const Model& m, const std::vector<Decision>& decisions, T mar
     lp.row_lo_inf.push_back(false);
     lp.row_hi_inf.push_back(false);
   }
+  for (const auto& [i, e] : m.hull_cuts) add_edge_row(m.hull, e, i, m, T(0), &lp);
   for (const Decision& d : decisions) {
+    if (d.kind == Decision::kColumnBound) continue;
     if (d.kind == Decision::kRegion) {
       if (!m.regions[d.k].ring.empty()) add_ring_rows(m.regions[d.k].ring, d.i, m, margin, &lp);
       continue;

@@ -2,12 +2,17 @@
 #include "search.h"
 
 #include <algorithm>
+#include <cstdio>
+#include <cstdlib>
 
 #include "branching.h"
 #include "certification.h"
+#include "cuts.h"
 #include "debug_solution.h"
+#include "heuristics.h"
 #include "node_lp.h"
 #include "node_queue.h"
+#include "propagation.h"
 #include "search_api.h"
 
 namespace formbench::milp::detail {
@@ -89,11 +94,14 @@ void BranchAndBound::branch(long id, const std::vector<Decision>& dec, const Ope
   Branching b = find_violation(st_.model, dec, q, st_.s.feasibility_tolerance);
   if (b.kind == Decision::kSpacing && st_.s.strong_branching_candidates > 1)
     strong_branching(st_, dec, node, q, &b);
+  const std::vector<Decision> tightened = reduced_cost_tightening(st_, dec, node);
   long best_child = -1;
   for (const Decision& c : children_of(st_.model, b)) {
+    std::vector<Decision> own = {c};
+    own.insert(own.end(), tightened.begin(), tightened.end());
     std::vector<Decision> cdec = dec;
-    cdec.push_back(c);
-    const long cid = st_.add_record(id, {c});
+    cdec.insert(cdec.end(), own.begin(), own.end());
+    const long cid = st_.add_record(id, std::move(own));
     ++st_.nodes;
     LpResult lp;
     int rows = 0;
@@ -117,9 +125,16 @@ FormationResult BranchAndBound::run() {
   {
     LpResult lp;
     int rows = 0;
-    const LpStatus status =
-        solve_node_lp(st_.model, {}, nullptr, 0, st_.s.lp, &lp, &rows, &st_.lp_iterations);
+    const LpStatus status = solve_root_with_cuts(st_, &lp, &rows);
     if (admit(0, {}, lp, status, rows)) queue_.push(st_.open[0]->bound, 0);
+  }
+  if (st_.open[0] && st_.s.face_search_nodes > 0) {
+    const HeuristicStats h =
+        optimal_face_search(st_, *st_.open[0], static_cast<long>(st_.s.face_search_nodes));
+    st_.nodes += h.nodes;
+    if (std::getenv("FORMBENCH_MILP_TRACE"))
+      std::fprintf(stderr, "face search: %ld LPs, %s, root bound %.12g, %.3f s\n", h.nodes,
+                   h.found ? "found" : "none", st_.open[0]->bound, st_.clock.elapsed());
   }
   SolveStatus stop = SolveStatus::kOptimal;
   while (!queue_.empty()) {

@@ -6,3 +6,7 @@ formbench_add_test(milp_formation_cbc_test formation_cbc_test.cc LIBS formbench:
 formbench_add_test(milp_brute_force_test brute_force_test.cc LIBS formbench::milp CGAL::CGAL)
 formbench_add_test(milp_cli_test cli_test.cc LIBS formbench::milp)
 formbench_add_test(milp_euclidean_polish_test euclidean_polish_test.cc LIBS formbench::milp)
+# search_parts_test checks the exact hull in rationals (gmpxx).
+pkg_check_modules(GMPXX_TEST REQUIRED IMPORTED_TARGET gmpxx)
+formbench_add_test(milp_search_parts_test search_parts_test.cc LIBS formbench::milp
+  PkgConfig::GMPXX_TEST)

@@ -37,6 +37,13 @@ struct Settings {
   // pairs are tried (all children's LPs solved) and the pair whose weakest child has the highest
   // bound is taken. 1 turns it off. An integer.
   double strong_branching_candidates = 4;
+  // Optimal-face search (heuristics.h): LP solves of the depth-first search restricted to the
+  // root's optimal face, run before the tree search. 0 turns it off. An integer.
+  double face_search_nodes = 1000;
+  // Reduced-cost bound tightening at every node with an incumbent (propagation.h).
+  double reduced_cost_tightening = 1;  // 0 or 1
+  // Root cuts q_i in conv(F) (cuts.h).
+  double hull_cuts = 1;  // 0 or 1
   // A constraint counts as satisfied by an LP point when violated by at most this (metres).
   double feasibility_tolerance = 1e-9;
   // Exact certification (rational re-solve of the final leaf, safe bounds of every leaf).

@@ -1,0 +1,97 @@
+#include "heuristics.h"
+
+#include <algorithm>
+#include <numeric>
+
+#include "branching.h"
+#include "node_lp.h"
+
+namespace formbench::milp::detail {
+
+std::vector<double> reduced_costs(const Model& m, const std::vector<Decision>& dec,
+                                  const Eigen::VectorXd& dual) {
+  const LpData<double> lp = build_lp<double>(m, dec);
+  std::vector<double> d(lp.cols, 1.0);
+  for (size_t r = 0; r < lp.rows.size() && static_cast<Eigen::Index>(r) < dual.size(); ++r)
+    for (const auto& [c, v] : lp.rows[r]) d[c] -= dual[static_cast<Eigen::Index>(r)] * v;
+  return d;
+}
+
+namespace {
+
+// How far the formation q is from satisfying child decision c (0 when it does).
+double child_violation(const Model& m, const Decision& c, const std::vector<Vec2>& q) {
+  if (c.kind == Decision::kSpacing) return m.spacing - dot(m.facets[c.k], q[c.i] - q[c.j]);
+  if (c.kind == Decision::kRegion) return region_violation(m.regions[c.k], q[c.i]);
+  if (c.kind == Decision::kOuter) return region_violation(m.outer_pieces[c.k], q[c.i]);
+  const Ring& r = m.hole_pieces[c.k];
+  const Vec2 a = r[c.j], b = r[(c.j + 1) % r.size()];
+  return std::max(0.0, cross(b - a, q[c.i] - a) / norm(b - a));
+}
+
+class FaceSearch {
+ public:
+  FaceSearch(SearchState& st, double face_bound, long budget)
+      : st_(st), face_bound_(face_bound), budget_(budget) {}
+
+  bool dfs(std::vector<Decision>& dec, const Basis& parent, int parent_rows) {
+    if (stats.nodes >= budget_ || st_.out_of_time()) return false;
+    ++stats.nodes;
+    LpResult lp;
+    int rows = 0;
+    if (solve_node_lp(st_.model, dec, &parent, parent_rows, st_.s.lp, &lp, &rows,
+                      &st_.lp_iterations) != LpStatus::kOptimal)
+      return false;
+    // Face points all cost the root bound; anything above it is a numerical stray.
+    if (lp.objective > face_bound_ + 1e-9 * std::max(1.0, std::fabs(face_bound_))) return false;
+    if (lp.objective >= st_.incumbent.value - st_.prune_tolerance()) return false;
+    const std::vector<Vec2> q = targets_of(st_.model, lp.x);
+    const Branching b = find_violation(st_.model, dec, q, st_.s.feasibility_tolerance);
+    if (b.i < 0) {
+      st_.incumbent = {lp.objective, dec, lp.x, lp.basis, rows};
+      stats.found = true;
+      return true;
+    }
+    std::vector<Decision> children = children_of(st_.model, b);
+    std::vector<double> viol(children.size());
+    for (size_t c = 0; c < children.size(); ++c)
+      viol[c] = child_violation(st_.model, children[c], q);
+    std::vector<size_t> order(children.size());
+    std::iota(order.begin(), order.end(), 0);
+    std::stable_sort(order.begin(), order.end(),
+                     [&](size_t a, size_t c) { return viol[a] < viol[c]; });
+    for (size_t c : order) {
+      dec.push_back(children[c]);
+      const bool found = dfs(dec, lp.basis, rows);
+      dec.pop_back();
+      if (found) return true;
+      if (stats.nodes >= budget_) return false;
+    }
+    return false;
+  }
+
+  HeuristicStats stats;
+
+ private:
+  SearchState& st_;
+  double face_bound_;
+  long budget_;
+};
+
+}  // namespace
+
+HeuristicStats optimal_face_search(SearchState& st, const OpenNode& root, long node_budget) {
+  const std::vector<double> d = reduced_costs(st.model, {}, root.dual);
+  std::vector<Decision> dec;
+  const double tau = 1e-7;
+  for (int c = 0; c < static_cast<int>(d.size()); ++c) {
+    if (root.basis[c] == VarStatus::kBasic) continue;
+    if (d[c] > tau) dec.push_back({Decision::kColumnBound, c, 0, 0, root.x[c]});
+    if (d[c] < -tau) dec.push_back({Decision::kColumnBound, c, 1, 0, root.x[c]});
+  }
+  FaceSearch search(st, root.bound, node_budget);
+  search.dfs(dec, root.basis, root.rows);
+  return search.stats;
+}
+
+}  // namespace formbench::milp::detail

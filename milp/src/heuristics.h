@@ -1,0 +1,31 @@
+// Primal heuristics. The search's dive (node_queue.h) is one; this file holds the other:
+//
+// Optimal-face search. On these instances the optimum nearly always equals the root bound, the
+// cost of shifting the centroid, and the root's optimal face is huge and flat: every column
+// with a nonzero reduced cost (a move against the shift, about 2 per metre) is fixed at its
+// bound, so that every LP point left costs exactly the root bound and robots move only in the
+// shift's direction. A depth-first search over the disjunctions restricted to that face, each
+// child ordered by how little the current point violates it, either finds a root-cost
+// formation (then the search is over: the root is closed by its own bound) or gives up within
+// its budget. Its nodes are not part of the tree (they need no safe bound): only the
+// incumbent it finds counts, and that is certified like any other.
+#pragma once
+
+#include "search.h"
+
+namespace formbench::milp::detail {
+
+struct HeuristicStats {
+  long nodes = 0;
+  bool found = false;
+};
+
+// Runs the optimal-face search from the root's LP solution (root: its bound, basis, x and
+// duals) for at most node_budget LP solves; sets st.incumbent when it finds a formation.
+HeuristicStats optimal_face_search(SearchState& st, const OpenNode& root, long node_budget);
+
+// Reduced costs d = c - A^T y of the node LP of decisions (cost 1 on every column).
+std::vector<double> reduced_costs(const Model& m, const std::vector<Decision>& dec,
+                                  const Eigen::VectorXd& dual);
+
+}  // namespace formbench::milp::detail

@@ -1,0 +1,82 @@
+#include "propagation.h"
+
+#include <gmpxx.h>
+
+#include <algorithm>
+
+#include "debug_solution.h"
+#include "heuristics.h"
+
+namespace formbench::milp::detail {
+
+namespace {
+
+double round_down(const mpq_class& q) {
+  double d = q.get_d();
+  if (mpq_class(d) > q) d = std::nextafter(d, -HUGE_VAL);
+  return d;
+}
+
+}  // namespace
+
+std::vector<Decision> reduced_cost_tightening(SearchState& st, const std::vector<Decision>& dec,
+                                              const OpenNode& node) {
+  std::vector<Decision> out;
+  const double u = st.incumbent.value;
+  if (st.s.reduced_cost_tightening == 0 || u == HUGE_VAL) return out;
+  const double gap = u - node.bound;
+  if (!(gap > 0)) return out;
+  const LpData<double> lp = build_lp<double>(st.model, dec);
+  if (lp.empty || static_cast<Eigen::Index>(lp.rows.size()) != node.dual.size()) return out;
+  const std::vector<double> d = reduced_costs(st.model, dec, node.dual);
+  for (int c = 0; c < lp.cols; ++c) {
+    if (node.basis[c] == VarStatus::kBasic) continue;
+    const double lo = lp.col_lo[c], hi = lp.col_hi[c], width = hi - lo;
+    if (!(width > 1e-9)) continue;
+    if (d[c] > 1e-6 && node.x[c] <= lo) {
+      const double nb = lo + gap / d[c] * (1 + 1e-9) + 1e-12;
+      if (nb < hi - 1e-9 - 1e-3 * width) out.push_back({Decision::kColumnBound, c, 0, 0, nb});
+    } else if (d[c] < -1e-6 && node.x[c] >= hi) {
+      const double nb = hi - gap / -d[c] * (1 + 1e-9) - 1e-12;
+      if (nb > lo + 1e-9 + 1e-3 * width) out.push_back({Decision::kColumnBound, c, 1, 0, nb});
+    }
+  }
+  if (out.empty() || !st.s.certify) return out;
+  // Exact Neumaier-Shcherbina bound of each closed part {x_c beyond the new bound}: the node's
+  // bound with column c's term taken at the new bound instead of its old one.
+  using Q = mpq_class;
+  const LpData<Q> lq = build_lp<Q>(st.model, dec);
+  std::vector<Q> dq(lq.cols, Q(1));
+  Q total = lq.offset;
+  for (size_t r = 0; r < lq.rows.size(); ++r) {
+    double y = node.dual[static_cast<Eigen::Index>(r)];
+    if (!std::isfinite(y)) return {};
+    if (y > 0 && lq.row_lo_inf[r]) y = 0;
+    if (y < 0 && lq.row_hi_inf[r]) y = 0;
+    if (y == 0) continue;
+    const Q yq(y);
+    for (const auto& [c, v] : lq.rows[r]) dq[c] -= yq * v;
+    total += yq * (y > 0 ? lq.row_lo[r] : lq.row_hi[r]);
+  }
+  for (int c = 0; c < lq.cols; ++c) total += dq[c] * (dq[c] > 0 ? lq.col_lo[c] : lq.col_hi[c]);
+  std::vector<Decision> kept;
+  const double need = u - st.prune_tolerance();
+  for (const Decision& t : out) {
+    const int c = t.i;
+    const Q& dc = dq[c];
+    if (t.j == 0 ? dc <= 0 : dc >= 0) continue;
+    const Q old_term = dc * (dc > 0 ? lq.col_lo[c] : lq.col_hi[c]);
+    const double piece = round_down(total - old_term + dc * Q(t.v));
+    if (piece < need) continue;
+    st.safe_bound = std::min(st.safe_bound, piece);
+    if (st.s.debug_solution) {
+      std::vector<Decision> part = dec;
+      part.push_back({Decision::kColumnBound, c, 1 - t.j, 0, t.v});
+      debug_prune(st, part, false, piece);
+    }
+    kept.push_back(t);
+  }
+  return kept;
+}
+
+}  // namespace formbench::milp::detail

@@ -1,0 +1,154 @@
+// The search's parts one at a time (issue 13): each of the optimal-face search, reduced-cost
+// tightening and root hull cuts may change how the proof goes, never its answer. Every
+// setting is compared on seeded instances with the parts off (answers checked against CBC by
+// formation_cbc_test), each answer certified and passing the independent checkers; the exact
+// hull is checked vertex by vertex in rationals; debug-solution mode must never see the known
+// optimum cut off by a tightening; the time limit covers the whole call.
+#include <gmpxx.h>
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <chrono>
+
+#include "formbench/lib/instance.h"
+#include "formbench/lib/scene.h"
+#include "formbench/milp/formation.h"
+#include "formbench/milp/instances.h"
+#include "milp/src/model.h"
+#include "tests/milp/feasibility_checker_test_helper.h"
+
+namespace formbench::milp {
+namespace {
+
+Settings parts(bool face, bool rc, bool hull) {
+  Settings s = default_settings();
+  s.face_search_nodes = face ? 1000 : 0;
+  s.reduced_cost_tightening = rc ? 1 : 0;
+  s.hull_cuts = hull ? 1 : 0;
+  return s;
+}
+
+void expect_certified(const Instance& inst, const FormationResult& r) {
+  ASSERT_EQ(r.status, SolveStatus::kOptimal);
+  EXPECT_TRUE(r.certified);
+  EXPECT_EQ(testing::feasibility_problem(inst, r.targets), "");
+  EXPECT_EQ(exact_feasibility_violation(inst, r.exact_targets), "");
+  EXPECT_LE(r.safe_bound, r.objective + 1e-12);
+}
+
+// E1-E5 scenes place the robots far outside the footprint (where hull cuts matter).
+Instance e_scene(Env env, int n, std::uint64_t seed) {
+  return scene_instance(generate_scene(env, n, seed));
+}
+
+TEST(SearchParts, EveryPartAloneGivesTheSameCertifiedOptimum) {
+  struct Case {
+    InstanceShape shape;
+    int n;
+    std::uint64_t seed;
+  };
+  std::vector<Instance> insts;
+  for (const Case& c : std::vector<Case>{{InstanceShape::kRectangles, 10, 1},
+                                         {InstanceShape::kRectangles, 20, 2},
+                                         {InstanceShape::kRectangles, 20, 7},
+                                         {InstanceShape::kStar, 5, 19},
+                                         {InstanceShape::kStar, 10, 14},
+                                         {InstanceShape::kStar, 15, 3}})
+    insts.push_back(benchmark_instance(c.shape, c.n, c.seed));
+  insts.push_back(e_scene(Env::kE1, 5, 3));
+  insts.push_back(e_scene(Env::kE5, 5, 2));
+  for (size_t k = 0; k < insts.size(); ++k) {
+    SCOPED_TRACE("instance " + std::to_string(k));
+    const FormationResult none = closest_balanced_formation(insts[k], parts(false, false, false));
+    expect_certified(insts[k], none);
+    for (int mask = 1; mask < 8; ++mask) {
+      SCOPED_TRACE("parts mask " + std::to_string(mask));
+      const FormationResult r =
+          closest_balanced_formation(insts[k], parts(mask & 1, mask & 2, mask & 4));
+      expect_certified(insts[k], r);
+      EXPECT_NEAR(r.objective, none.objective, 1e-7);
+    }
+  }
+}
+
+TEST(SearchParts, FaceSearchClosesRootCostInstancesAtOnce) {
+  // rect N = 50 (seed 2): the optimum is the root bound; the face search finds it, so the tree
+  // is the root alone plus the search's own LP solves, far below the plain tree's count.
+  const Instance inst = benchmark_instance(InstanceShape::kRectangles, 50, 2);
+  const FormationResult with = closest_balanced_formation(inst, parts(true, true, true));
+  const FormationResult without = closest_balanced_formation(inst, parts(false, true, true));
+  expect_certified(inst, with);
+  expect_certified(inst, without);
+  EXPECT_NEAR(with.objective, without.objective, 1e-7);
+  EXPECT_LT(with.nodes, without.nodes);
+}
+
+TEST(SearchParts, ExactHullHasEveryVertexInside) {
+  auto orient = [](Vec2 o, Vec2 p, Vec2 q) {
+    return mpq_class((mpq_class(p.x) - mpq_class(o.x)) * (mpq_class(q.y) - mpq_class(o.y)) -
+                     (mpq_class(p.y) - mpq_class(o.y)) * (mpq_class(q.x) - mpq_class(o.x)));
+  };
+  for (std::uint64_t seed = 1; seed <= 10; ++seed)
+    for (Env env : {Env::kE1, Env::kE5, Env::kTable4}) {
+      SCOPED_TRACE("seed " + std::to_string(seed));
+      const Scene sc = generate_scene(env, 10, seed);
+      const Ring outer = sc.footprint.outer();
+      const Ring hull = detail::exact_convex_hull(outer);
+      ASSERT_GE(hull.size(), 3u);
+      const size_t k = hull.size();
+      for (size_t e = 0; e < k; ++e) {
+        const Vec2 a = hull[e], b = hull[(e + 1) % k], c = hull[(e + 2) % k];
+        EXPECT_GT(orient(a, b, c), 0) << "hull not strictly convex at edge " << e;
+        for (const Vec2& v : outer) EXPECT_GE(orient(a, b, v), 0) << "vertex outside";
+      }
+      // Every hull vertex is a vertex of F.
+      for (const Vec2& h : hull)
+        EXPECT_TRUE(std::any_of(outer.begin(), outer.end(),
+                                [&](Vec2 v) { return v.x == h.x && v.y == h.y; }));
+    }
+}
+
+TEST(SearchParts, DebugSolutionIsNeverCutOffByTightening) {
+  for (std::uint64_t seed : {2u, 3u, 19u}) {
+    const Instance inst = benchmark_instance(InstanceShape::kStar, 5 + 5 * (seed % 2), seed);
+    const FormationResult ref = closest_balanced_formation(inst, parts(false, false, false));
+    ASSERT_EQ(ref.status, SolveStatus::kOptimal);
+    Settings s = parts(false, true, true);
+    s.debug_solution = ref.targets;
+    const FormationResult r = closest_balanced_formation(inst, s);
+    expect_certified(inst, r);
+    EXPECT_EQ(r.debug_violations, 0) << r.debug_message;
+    EXPECT_NEAR(r.objective, ref.objective, 1e-7);
+  }
+}
+
+TEST(SearchParts, TimeLimitCoversTheWholeCall) {
+  // rect N = 100, seed 1 does not close within a fraction of a second; the reported time is the
+  // call's wall time and stays near the limit (certification and model building included).
+  const Instance inst = benchmark_instance(InstanceShape::kRectangles, 100, 1);
+  Settings s = default_settings();
+  s.time_limit_s = 0.3;
+  const auto t0 = std::chrono::steady_clock::now();
+  const FormationResult r = closest_balanced_formation(inst, s);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (r.status == SolveStatus::kOptimal) GTEST_SKIP() << "closed within the limit";
+  EXPECT_EQ(r.status, SolveStatus::kTimeLimit);
+  EXPECT_FALSE(r.certified);
+  EXPECT_LE(r.time_s, wall + 1e-6);
+  EXPECT_GE(r.time_s, 0.9 * wall);
+  EXPECT_LT(wall, s.time_limit_s + 1.0);
+}
+
+TEST(SearchParts, SwitchesAreValidated) {
+  Settings s = default_settings();
+  s.hull_cuts = 0.5;
+  EXPECT_FALSE(
+      closest_balanced_formation(benchmark_instance(InstanceShape::kStar, 3, 1), s).call_ok);
+  s = default_settings();
+  s.face_search_nodes = -1;
+  EXPECT_FALSE(
+      closest_balanced_formation(benchmark_instance(InstanceShape::kStar, 3, 1), s).call_ok);
+}
+
+}  // namespace
+}  // namespace formbench::milp
