@@ -10,6 +10,7 @@ add_library(formbench_lib
   src/generators.cc
   src/scene.cc
   src/instance.cc
+  src/io.cc
   src/svg.cc
 )
 add_library(formbench::lib ALIAS formbench_lib)

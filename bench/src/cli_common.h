@@ -28,6 +28,13 @@ void print_json(const nlohmann::json& j);
 // 2^64 - 1 silently, so that different seeds on the command line gave the same runs. The
 // check accepts only decimal digits whose value fits in 64 bits.
 void check_unsigned_options(CLI::App& app);
+// Adds a check to every output option of app and its subcommands, at any depth (--out, --svg,
+// --csv, --export-lp, --export-mps), so that a path that cannot be written is refused when the
+// command line is parsed, before any work: a file output must be absent or a regular file in a
+// writable directory (check_output_path of formbench/lib/io.h: never a device, FIFO, directory
+// or symlink); an output directory ("Output directory..." options) must not be another kind of
+// file.
+void check_output_options(CLI::App& app);
 // Sets *action to run when cmd is the chosen subcommand.
 void on_run(CLI::App* cmd, Action* action, Action run);
 

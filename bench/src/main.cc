@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
   cli::add_policy_commands(app, &action);
   cli::add_bench_commands(app, &action);
   cli::check_unsigned_options(app);
+  cli::check_output_options(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::Success& e) {

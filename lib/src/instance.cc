@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "formbench/lib/error.h"
+#include "formbench/lib/io.h"
 
 namespace formbench {
 namespace {
@@ -159,17 +160,9 @@ Instance parse_instance(const json& j, const std::string& source) {
 }
 
 json read_json_file(const std::string& path) {
-  // An ifstream opens a directory without complaint and reads nothing from it, which would be
-  // reported as malformed JSON.
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec))
-    throw InputError(path + ": is a directory, not a file");
-  std::ifstream in(path);
-  if (!in) throw InputError(path + ": cannot open file");
-  std::stringstream ss;
-  ss << in.rdbuf();
+  const std::string text = read_input_file(path);
   try {
-    return json::parse(ss.str());
+    return json::parse(text);
   } catch (const json::out_of_range&) {
     // nlohmann rejects numbers beyond double range (e.g. 1e999): they would be infinite.
     throw InputError(path + ": a number is not finite (out of double range)");
@@ -233,21 +226,7 @@ json scene_to_json(const Scene& scene) {
 }
 
 void write_file_atomically(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw InputError(path + ": cannot write file");
-    out << text;
-    out.flush();
-    if (!out) {
-      std::remove(tmp.c_str());
-      throw InputError(path + ": write failed");
-    }
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    throw InputError(path + ": cannot move the finished file into place");
-  }
+  write_file_atomic(path, text);
 }
 
 }  // namespace formbench

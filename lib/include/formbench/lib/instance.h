@@ -34,8 +34,8 @@ nlohmann::json instance_to_json(const Instance& inst);
 nlohmann::json scene_to_json(const Scene& scene);
 Instance scene_instance(const Scene& scene);
 
-// Writes text to path atomically (temporary file, then rename), so a crash never leaves a
-// partial file. Throws InputError when the file cannot be written.
+// write_file_atomic of formbench/lib/io.h (kept for its callers): atomic and durable, never
+// replaces a non-regular file.
 void write_file_atomically(const std::string& path, const std::string& text);
 
 }  // namespace formbench
