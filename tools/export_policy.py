@@ -4,6 +4,7 @@
 Usage:
   tools/export_policy.py CHECKPOINT --n-agents N --out FILE.safetensors
                          [--activation relu|tanh] [--u-range U] [--obs-layout LAYOUT.json]
+                         [--diff-drive 'vmas>=1.4.2'|'vmas<=1.4.1']
 
 CHECKPOINT is either a BenchMARL checkpoint (a dict whose "loss_agents" state dict holds
 "actor_network_params.module.0.module.0.mlp.params.{0,2,4,...}.{weight,bias}") or a torch.save'd
@@ -34,8 +35,10 @@ PAPER_LAYOUT = {"fields": [
 
 # VMAS's constants as formbench's PhysicsSettings records them.
 VMAS_PHYSICS = {"dt": 0.1, "substeps": 1, "drag": 0.25, "collision_force": 100.0,
-                "contact_margin": 1e-3, "line_min_dist": 4e-4, "min_dist": 1e-6,
-                "agent_mass": 1.0, "u_range": 1.0, "arena_half_size": 1.0, "rk4": True}
+                "contact_margin": 1e-3, "line_min_dist": 4 / 6e2, "min_dist": 1e-6,
+                "agent_mass": 1.0, "u_range": 1.0, "arena_half_size": 1.0, "rk4": True,
+                "diff_drive": "vmas>=1.4.2", "broad_phase_skip": False}
+DIFF_DRIVES = ("vmas>=1.4.2", "vmas<=1.4.1")
 
 ITEM_SIZE = {"dpos": 2, "load": 1, "dvel": 2, "dist": 1}
 FIELD_SIZE = {"self_pos": 2, "self_vel": 2, "self_load": 1, "self_heading": 1,
@@ -156,7 +159,16 @@ def write_safetensors(path, tensors, metadata):
         raise ExportError("%s: cannot write (%s)" % (path, e.strerror))
 
 
-def export(checkpoint, n_agents, out, activation="relu", u_range=1.0, layout=None):
+def vmas_physics_note(diff_drive):
+    """The metadata's statement of the VMAS physics assumed (formbench's policy_file.cc writes the
+    same)."""
+    if diff_drive == "vmas<=1.4.1":
+        return "VMAS <= 1.4.1 (DiffDrive F = m*delta/dt, no velocity feedback)"
+    return "VMAS >= 1.4.2 (1.4.2, 1.4.3, 1.5.2: DiffDrive F = m*(delta - v*dt)/dt^2)"
+
+
+def export(checkpoint, n_agents, out, activation="relu", u_range=1.0, layout=None,
+           diff_drive="vmas>=1.4.2"):
     if n_agents < 1:
         raise ExportError("--n-agents must be at least 1")
     if not (u_range > 0):
@@ -177,6 +189,9 @@ def export(checkpoint, n_agents, out, activation="relu", u_range=1.0, layout=Non
         tensors["layers.%d.bias" % k] = b
     physics = dict(VMAS_PHYSICS)
     physics["u_range"] = float(u_range)
+    if diff_drive not in DIFF_DRIVES:
+        raise ExportError("--diff-drive must be one of %s" % ", ".join(DIFF_DRIVES))
+    physics["diff_drive"] = diff_drive
     metadata = {
         "format": "formbench-policy/1",
         "n_agents": str(n_agents),
@@ -185,6 +200,7 @@ def export(checkpoint, n_agents, out, activation="relu", u_range=1.0, layout=Non
         "hidden_sizes": json.dumps([int(w.shape[0]) for w, _ in layers[:-1]]),
         "obs_layout": json.dumps(layout),
         "physics": json.dumps(physics),
+        "vmas_physics": vmas_physics_note(diff_drive),
         "source": os.path.basename(checkpoint),
     }
     write_safetensors(out, tensors, metadata)
@@ -199,6 +215,8 @@ def main(argv=None):
     p.add_argument("--activation", choices=["relu", "tanh"], default="relu")
     p.add_argument("--u-range", type=float, default=1.0)
     p.add_argument("--obs-layout", help="JSON file with a formbench observation layout")
+    p.add_argument("--diff-drive", choices=DIFF_DRIVES, default="vmas>=1.4.2",
+                   help="the VMAS version's DiffDrive the actor was trained with")
     a = p.parse_args(argv)
     try:
         layout = None
@@ -208,7 +226,8 @@ def main(argv=None):
                     layout = json.load(f)
             except (OSError, ValueError) as e:
                 raise ExportError("%s: cannot read layout (%s)" % (a.obs_layout, e))
-        layers = export(a.checkpoint, a.n_agents, a.out, a.activation, a.u_range, layout)
+        layers = export(a.checkpoint, a.n_agents, a.out, a.activation, a.u_range, layout,
+                        a.diff_drive)
     except ExportError as e:
         print("export_policy: error: %s" % e, file=sys.stderr)
         return 2

@@ -192,25 +192,82 @@ ObservationLayout ObservationLayout::from_json(const nlohmann::json& j, const st
   return l;
 }
 
+namespace {
+
+// torch.min / torch.max of two values: NaN propagates (a NaN slab bound makes the ray miss).
+double nan_min(double a, double b) { return std::isnan(a) || std::isnan(b) ? NAN : std::min(a, b); }
+double nan_max(double a, double b) { return std::isnan(a) || std::isnan(b) ? NAN : std::max(a, b); }
+
+// TorchUtils.rotate_vector.
+Vec2 rotate_vmas(Vec2 v, double angle) {
+  const double c = std::cos(angle), s = std::sin(angle);
+  return {v.x * c - v.y * s, v.x * s + v.y * c};
+}
+
+// VMAS's _cast_rays_to_box for one ray: a slab test in the box's frame; a hit needs
+// t_max >= t_min and t_min > 0, so a box is invisible from inside and from behind.
+double cast_ray_to_box(const OrientedBox& box, Vec2 origin, double angle, double max_range) {
+  const Vec2 pos = rotate_vmas(origin - box.center, -box.angle);
+  const Vec2 dir = rotate_vmas({std::cos(angle), std::sin(angle)}, -box.angle);
+  const double tx1 = (-box.width / 2 - pos.x) / dir.x, tx2 = (box.width / 2 - pos.x) / dir.x;
+  const double ty1 = (-box.height / 2 - pos.y) / dir.y, ty2 = (box.height / 2 - pos.y) / dir.y;
+  const double tmin = nan_max(nan_min(tx1, tx2), nan_min(ty1, ty2));
+  const double tmax = nan_min(nan_max(tx1, tx2), nan_max(ty1, ty2));
+  if (!(tmax >= tmin && tmin > 0)) return max_range;
+  const Vec2 hit =
+      rotate_vmas({tmin * dir.x + pos.x, tmin * dir.y + pos.y}, box.angle) + box.center;
+  const Vec2 d = origin - hit;
+  return std::sqrt(d.x * d.x + d.y * d.y);
+}
+
+// VMAS's _cast_rays_to_sphere for one ray: with u1 the foot of the sphere's centre on the ray's
+// line and m = sqrt(radius^2 - dist^2), a ray whose line passes within the radius of a centre
+// lying ahead reads |u1| - m. From inside the sphere that is negative on the rays with a
+// component towards the centre.
+double cast_ray_to_sphere(Vec2 center, double radius, Vec2 origin, double angle, double max_range) {
+  const Vec2 dir{std::cos(angle), std::sin(angle)};
+  const Vec2 line_pos{origin.x + dir.x * (max_range / 2), origin.y + dir.y * (max_range / 2)};
+  const Vec2 delta = line_pos - center;
+  const double dot_p = delta.x * dir.x + delta.y * dir.y;
+  const double along = (dot_p > 0 ? 1.0 : (dot_p < 0 ? -1.0 : 0.0)) * std::abs(dot_p);
+  const Vec2 closest{line_pos.x - along * dir.x, line_pos.y - along * dir.y};
+  const Vec2 d = center - closest;
+  const double d_norm = std::sqrt(d.x * d.x + d.y * d.y);
+  const Vec2 u = center - origin;
+  if (!(d_norm < radius) || !(u.x * dir.x + u.y * dir.y > 0)) return max_range;
+  const double a = radius * radius - d_norm * d_norm;
+  const double m = std::sqrt(a > 0 ? a : 1e-8);
+  const Vec2 u1 = closest - origin;
+  return std::sqrt(u1.x * u1.x + u1.y * u1.y) - m;
+}
+
+// torch.linspace(0, 2 pi, rays + 1)[k], as VMAS's Lidar builds its angles.
+double lidar_angle(int k, int rays) {
+  const double end = 2 * M_PI, step = end / rays;
+  return k < (rays + 1) / 2 ? step * k : end - step * (rays - k);
+}
+
+}  // namespace
+
 std::vector<double> lidar_scan(const World& w, int i, int rays, double range) {
   const AgentState& a = w.agents()[static_cast<size_t>(i)];
   const double r = w.agent_radius();
   std::vector<double> out(static_cast<size_t>(rays), range);
   for (int k = 0; k < rays; ++k) {
-    const double ang = a.rot + 2 * M_PI * k / rays;
-    const Vec2 dir{std::cos(ang), std::sin(ang)};
+    const double ang = lidar_angle(k, rays) + a.rot;
     double best = range;
+    const auto take = [&](double d) {
+      if (d < best) best = d;
+    };
     for (const Obstacle& o : w.scene().obstacles) {
-      // Cheap rejection: an obstacle farther than range plus its size cannot be hit.
-      const RayHit h = o.ray_cast(a.pos, dir, best);
-      if (h && *h < best) best = *h;
+      if (o.kind == Obstacle::Kind::kBox)
+        take(cast_ray_to_box(o.box, a.pos, ang, range));
+      else
+        take(cast_ray_to_sphere(o.circle.center, o.circle.radius, a.pos, ang, range));
     }
-    for (int j = 0; j < w.num_agents(); ++j) {
-      if (j == i) continue;
-      const RayHit h =
-          ray_cast_circle(a.pos, dir, Circle{w.agents()[static_cast<size_t>(j)].pos, r}, best);
-      if (h && *h < best) best = *h;
-    }
+    for (int j = 0; j < w.num_agents(); ++j)
+      if (j != i)
+        take(cast_ray_to_sphere(w.agents()[static_cast<size_t>(j)].pos, r, a.pos, ang, range));
     out[static_cast<size_t>(k)] = best;
   }
   return out;

@@ -149,6 +149,7 @@ SafetensorsFile policy_to_safetensors(const MlpActor& actor, const PolicyMetadat
   f.metadata["hidden_sizes"] = nlohmann::json(actor.hidden_sizes()).dump();
   f.metadata["obs_layout"] = meta.layout.to_json().dump();
   f.metadata["physics"] = physics_to_json(meta.physics).dump();
+  f.metadata["vmas_physics"] = vmas_physics_note(meta.physics);
   return f;
 }
 

@@ -44,7 +44,9 @@ TEST(PhysicsSettings, OutOfRangeValuesAreRejected) {
   };
   for (const char* bad :
        {R"({"substeps": 1e300})", R"({"substeps": 2.5})", R"({"substeps": 1000000000})",
-        R"({"substeps": 0})", R"({"dt": 1e300})", R"({"dt": 0})", R"({"u_range": 1e300})"}) {
+        R"({"substeps": 0})", R"({"dt": 1e300})", R"({"dt": 0})", R"({"u_range": 1e300})",
+        R"({"line_min_dist": 2})", R"({"line_min_dist": -1e-3})", R"({"diff_drive": "vmas-1.4"})",
+        R"({"diff_drive": 141})", R"({"broad_phase_skip": 1})", R"({"broad_phase_skip": "yes"})"}) {
     try {
       parse(bad);
       ADD_FAILURE() << bad << " was accepted";
@@ -58,6 +60,65 @@ TEST(PhysicsSettings, OutOfRangeValuesAreRejected) {
   EXPECT_EQ(s.substeps, 4);
   EXPECT_DOUBLE_EQ(s.dt, 0.05);
   EXPECT_DOUBLE_EQ(s.u_range, 2);
+  // The defaults are VMAS >= 1.4.2 as batched training sees it; every field round-trips.
+  EXPECT_EQ(s.line_min_dist, 4 / 6e2);
+  EXPECT_EQ(s.diff_drive, DiffDriveModel::kVmas142);
+  EXPECT_FALSE(s.broad_phase_skip);
+  PhysicsSettings v;
+  v.diff_drive = DiffDriveModel::kVmas141;
+  v.broad_phase_skip = true;
+  v.line_min_dist = 4e-4;
+  const nlohmann::json j = physics_to_json(v);
+  EXPECT_EQ(j["diff_drive"], "vmas<=1.4.1");
+  const PhysicsSettings back = physics_from_json(j, "x");
+  EXPECT_EQ(back.diff_drive, DiffDriveModel::kVmas141);
+  EXPECT_TRUE(back.broad_phase_skip);
+  EXPECT_EQ(back.line_min_dist, 4e-4);
+  EXPECT_EQ(physics_to_json(back), j);
+}
+
+// VMAS <= 1.4.1's DiffDrive: F = m dxy / dt with no velocity feedback, so each step adds
+// F/m dt = dxy = v dt to the velocity and a straight drive settles where
+// v_ss = (1 - drag) v_ss + v dt, v_ss = v dt / drag (drag 0.25, dt 0.1: 0.4 v).
+TEST(WorldPhysics, LegacyDiffDriveSettlesAtAFractionOfTheCommandedSpeed) {
+  PhysicsSettings legacy;
+  legacy.diff_drive = DiffDriveModel::kVmas141;
+  legacy.arena_half_size = 100;
+  const Scene sc = make_scene({{0.0, 0.0}}, {0.0}, 0.05);
+  PhysicsSettings current;
+  current.arena_half_size = 100;
+  World w(sc, legacy), w_new(sc, current);
+  w.step({{0.8, 0.0}});
+  EXPECT_NEAR(w.agents()[0].vel.x, 0.8 * 0.1, 1e-12);  // one step: v = dxy = v_cmd dt
+  for (int t = 0; t < 200; ++t) w.step({{0.8, 0.0}});
+  // v_ss = 0.75 v_ss + 0.08: 0.32 = 0.4 of the command. VMAS >= 1.4.2 gives
+  // v' = (1 - drag) v + (v dt - v_prev dt) / dt = v_cmd - drag v: v_ss = v_cmd / 1.25 = 0.64.
+  EXPECT_NEAR(w.agents()[0].vel.x, 0.32, 1e-9);
+  for (int t = 0; t < 200; ++t) w_new.step({{0.8, 0.0}});
+  EXPECT_NEAR(w_new.agents()[0].vel.x, 0.64, 1e-9);
+  // Torque likewise: omega_ss = 0.4 of the command.
+  World r(sc, legacy);
+  for (int t = 0; t < 200; ++t) r.step({{0.0, 0.5}});
+  EXPECT_NEAR(r.agents()[0].ang_vel, 0.2, 1e-9);
+}
+
+// VMAS's broad phase drops an agent-box force only where the centre lies farther from the box's
+// centre than r + the circumscribed radius: near a corner, on its diagonal, in the contact band.
+TEST(WorldPhysics, BroadPhaseSkipDropsOnlyTheCornerBandForce) {
+  const Obstacle box = Obstacle::make_box({0.0, 0.0}, 0.4, 0.2, 0.0);  // corner (0.2, 0.1)
+  const double r = 0.05, rc = std::sqrt(0.2 * 0.2 + 0.1 * 0.1);
+  const Vec2 diag = Vec2{0.2, 0.1} / rc;
+  PhysicsSettings cull;
+  cull.broad_phase_skip = true;
+  // On the extended diagonal, at surface distance r + 3e-3 (inside the band r + 4/600): the
+  // centre distance is rc + r + 3e-3 > rc + r, so the skip fires.
+  const Vec2 p = diag * (rc + r + 3e-3);
+  EXPECT_GT(norm(sphere_box_force(p, r, box.box, PhysicsSettings{})), 0.01);
+  EXPECT_EQ(norm(sphere_box_force(p, r, box.box, cull)), 0.0);
+  // Facing the +x side at the same surface distance: within the circumscribed bound, kept.
+  const Vec2 q{0.2 + r + 3e-3, 0.0};
+  EXPECT_EQ(sphere_box_force(q, r, box.box, cull).x, sphere_box_force(q, r, box.box, {}).x);
+  EXPECT_GT(sphere_box_force(q, r, box.box, cull).x, 0.01);
 }
 
 TEST(WorldPhysics, WithoutDragOneStepIsTheRk4Unicycle) {
@@ -125,8 +186,8 @@ TEST(WorldPhysics, SphereBoxContactForceMatchesThePenaltyFormula) {
   Scene sc = make_scene({{0.36, 0.05}}, {0}, 0.05, {box});  // 0.04 from the face x = 0.4
   World w(sc, ps);
   const Vec2 f = w.contact_forces()[0];
-  // Penetration (r + LINE_MIN_DIST) - gap = 0.05 + 4e-4 - 0.04, pushed along -x.
-  const double magnitude = 100 * std::log(1 + std::exp((0.0504 - 0.04) / 1e-3)) * 1e-3;
+  // Penetration (r + LINE_MIN_DIST) - gap = 0.05 + 4/600 - 0.04, pushed along -x.
+  const double magnitude = 100 * std::log(1 + std::exp((0.05 + 4.0 / 600 - 0.04) / 1e-3)) * 1e-3;
   EXPECT_NEAR(f.x, -magnitude, 1e-9);
   EXPECT_NEAR(f.y, 0.0, 1e-9);
   EXPECT_TRUE(w.colliding()[0]);
@@ -143,6 +204,37 @@ TEST(WorldPhysics, RobotsNeverLeaveTheArena) {
     }
   }
   EXPECT_DOUBLE_EQ(w.agents()[0].pos.x, 1.0);  // pressed into the wall
+}
+
+// VMAS's lidar from inside a body: a disc reads negative values on the rays with a component
+// towards its centre (minus the distance to its boundary behind the origin) and nothing on the
+// others; a box is invisible from inside.
+TEST(WorldSensors, LidarFromInsideBodiesReadsAsVmas) {
+  // Agent 0 at the origin, heading 0; agent 1 (r = 0.05) 0.03 away along +x.
+  const Scene sc = make_scene({{0.0, 0.0}, {0.03, 0.0}}, {0.0, 0.0}, 0.05);
+  const World w(sc, PhysicsSettings{});
+  const std::vector<double> l = lidar_scan(w, 0, 12, 0.35);
+  for (int k = 0; k < 12; ++k) {
+    const double ang = 2 * M_PI * k / 12;
+    const double t = 0.03 * std::cos(ang);  // projection of the centre on the ray
+    const double d = 0.03 * std::abs(std::sin(ang));
+    if (t > 0)  // ahead: |u1| - m = t - sqrt(r^2 - d^2) < 0
+      EXPECT_NEAR(l[static_cast<size_t>(k)], t - std::sqrt(0.05 * 0.05 - d * d), 1e-15) << k;
+    else
+      EXPECT_EQ(l[static_cast<size_t>(k)], 0.35) << k;
+  }
+  EXPECT_LT(l[0], 0);
+  EXPECT_NEAR(l[0], 0.03 - 0.05, 1e-15);
+  // Inside a box: invisible, even with the box's far side within range.
+  const Scene inbox =
+      make_scene({{0.0, 0.0}}, {0.3}, 0.05, {Obstacle::make_box({0.0, 0.0}, 0.2, 0.1, 0.2)});
+  const World wb(inbox, PhysicsSettings{});
+  for (double v : lidar_scan(wb, 0, 12, 0.35)) EXPECT_EQ(v, 0.35);
+  // From outside the same box is seen at its entry distance: 0.2 ahead of the -x face.
+  const Scene outside =
+      make_scene({{-0.3, 0.0}}, {0.0}, 0.05, {Obstacle::make_box({0.0, 0.0}, 0.2, 0.1, 0.0)});
+  const World wo(outside, PhysicsSettings{});
+  EXPECT_NEAR(lidar_scan(wo, 0, 12, 0.35)[0], 0.2, 1e-15);
 }
 
 // Brute force: march along the ray in tiny steps until the point enters a body / crosses the

@@ -60,8 +60,12 @@ struct ObservationLayout {
   static ObservationLayout from_json(const nlohmann::json& j, const std::string& source);
 };
 
-// Lidar of agent i (paper Eq. 8): rays at rot + 2 pi k / rays (k = 0..rays-1) from its centre,
-// the distance to the first obstacle or other agent (disc of the agent radius), range on a miss.
+// Lidar of agent i (paper Eq. 8), exactly as VMAS's Lidar.measure (World.cast_rays): rays at
+// rot + 2 pi k / rays (k = 0..rays-1) from its centre, the distance to the first obstacle or
+// other agent (disc of the agent radius), range on a miss. From inside a disc (another agent or
+// a circle) the rays with a component towards its centre read a negative value (minus the
+// distance to the disc's boundary behind the origin), the others see past it; a box is invisible
+// from inside.
 std::vector<double> lidar_scan(const World& w, int i, int rays, double range);
 // Footprint rays of agent i (paper Eq. 9-10): distance to the first crossing of the footprint's
 // boundary (outer ring or a cavity), range on a miss.
