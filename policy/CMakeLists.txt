@@ -14,6 +14,7 @@ add_library(formbench_policy
   src/episode.cc
   src/scripted.cc
   src/tune.cc
+  src/vmas_case.cc
 )
 add_library(formbench::policy ALIAS formbench_policy)
 target_include_directories(formbench_policy PUBLIC
