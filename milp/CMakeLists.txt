@@ -8,6 +8,7 @@ add_library(formbench_milp
   src/dual_simplex.cc
   src/formation.cc
   src/exact.cc
+  src/rounding.cc
   src/export.cc
   src/cbc.cc
   src/instances.cc

@@ -18,6 +18,7 @@
 #include "formbench/milp/export.h"
 #include "formbench/milp/formation.h"
 #include "formbench/milp/instances.h"
+#include "formbench/milp/targets_check.h"
 
 namespace formbench::cli {
 namespace {
@@ -26,7 +27,8 @@ nlohmann::json finite_or_null(double v) {
   return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
 }
 
-nlohmann::json result_json(const Instance& inst, const milp::FormationResult& r) {
+nlohmann::json result_json(const Instance& inst, const milp::FormationResult& r,
+                           int spacing_facets) {
   nlohmann::json targets = nlohmann::json::array(), exact = nlohmann::json::array();
   for (const Vec2& t : r.targets) targets.push_back({t.x, t.y});
   for (const auto& [x, y] : r.exact_targets) exact.push_back({x, y});
@@ -44,7 +46,25 @@ nlohmann::json result_json(const Instance& inst, const milp::FormationResult& r)
                       {"safe_bound", finite_or_null(r.safe_bound)},
                       {"n", inst.robots.size()},
                       {"spacing", inst.spacing}};
-  if (!r.targets.empty()) j["s_load"] = evaluate_loads(inst.footprint, inst.com, r.targets).s_load;
+  if (!r.targets.empty()) {
+    j["s_load"] = evaluate_loads(inst.footprint, inst.com, r.targets).s_load;
+    // What a user's own checks say about the printed doubles (exact over their values).
+    const milp::TargetsCheck c = milp::check_targets(inst, r.targets, spacing_facets);
+    j["targets_objective"] = c.l1_cost;
+    j["targets_check"] = {{"inside", c.inside},
+                          {"exactly_inside", c.exactly_inside},
+                          {"centroid_error", c.centroid_error},
+                          {"spacing_shortfall", c.spacing_shortfall}};
+  }
+  if (!r.exact_targets.empty()) {
+    j["exact_objective"] = milp::exact_l1_cost(inst, r.exact_targets);
+    j["numbers"] =
+        "exact_targets and exact_objective are exact rationals (the certificate: every constraint "
+        "holds exactly); objective is exact_objective rounded to nearest; targets are "
+        "exact_targets rounded into the footprint (each inside exactly and by lib's contains), "
+        "targets_objective is their exact L1 cost rounded to nearest, and targets_check says "
+        "how far the doubles miss the centroid and the spacing";
+  }
   return j;
 }
 
@@ -141,7 +161,7 @@ void add_milp_commands(CLI::App& app, Action* action) {
         polish = milp::polish_euclidean(inst, r, ps);
       }
       if (o->format == Format::kJson) {
-        nlohmann::json j = result_json(inst, r);
+        nlohmann::json j = result_json(inst, r, facets);
         if (polish) j["euclidean"] = polish_json(*polish);
         print_json(j);
       } else {
@@ -151,10 +171,20 @@ void add_milp_commands(CLI::App& app, Action* action) {
                   << " nodes, " << r.lp_iterations << " LP iterations, "
                   << fmt::format("{:.4f}", r.time_s) << " s, certified "
                   << (r.certified ? "yes" : "no") << "\n";
+        if (!r.targets.empty()) {
+          const milp::TargetsCheck c = milp::check_targets(inst, r.targets, facets);
+          std::cout << "targets below: L1 cost " << fmt::format("{}", c.l1_cost) << ", inside "
+                    << c.inside << "/" << c.n << " (exactly " << c.exactly_inside << ")"
+                    << (r.exact_targets.empty()
+                            ? ""
+                            : ", rounded into the footprint from the exact targets (--format "
+                              "json prints those)")
+                    << "\n";
+        }
         for (size_t i = 0; i < r.targets.size(); ++i)
           std::cout << "robot " << i << ": (" << inst.robots[i].x << ", " << inst.robots[i].y
-                    << ") -> (" << fmt::format("{:.12g}", r.targets[i].x) << ", "
-                    << fmt::format("{:.12g}", r.targets[i].y) << ")\n";
+                    << ") -> (" << fmt::format("{}", r.targets[i].x) << ", "
+                    << fmt::format("{}", r.targets[i].y) << ")\n";
         if (polish) {
           const milp::PolishResult& p = *polish;
           std::cout << "euclidean: status " << milp::polish_status_name(p.status) << ", objective "

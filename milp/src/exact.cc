@@ -5,6 +5,7 @@
 #include <gmpxx.h>
 
 #include "formbench/milp/formation.h"
+#include "rounding.h"
 
 namespace formbench::milp::detail {
 namespace {
@@ -82,6 +83,10 @@ std::string exact_violation(const Instance& inst, const std::vector<Q>& xs,
 }
 
 }  // namespace
+
+bool exact_footprint_contains(const Footprint& f, const mpq_class& x, const mpq_class& y) {
+  return footprint_contains(f, x, y);
+}
 
 double safe_bound(const Model& m, const std::vector<Decision>& decisions,
                   const Eigen::VectorXd& row_dual) {
@@ -278,15 +283,21 @@ ExactSolution certify_incumbent(const Model& m, const Instance& inst,
     }
     if (!exact_violation(inst, xs, ys, static_cast<int>(m.facets.size())).empty()) continue;
     out.feasible = true;
+    // Doubles a user can take: each exact point rounded into F (exactly and by lib's contains),
+    // moving towards the inside of its region when the nearest double falls outside.
+    std::vector<Vec2> toward(m.n);
+    for (int i = 0; i < m.n; ++i) toward[i] = {nearest_double(xs[i]), nearest_double(ys[i])};
+    for (const Decision& d : dec)
+      if (d.kind == Decision::kRegion) toward[d.i] = region_interior_point(m.regions[d.k]);
     Q obj = 0;
     for (int i = 0; i < m.n; ++i) {
       obj += abs_q(Q(inst.robots[i].x) - xs[i]) + abs_q(Q(inst.robots[i].y) - ys[i]);
-      out.targets.push_back({xs[i].get_d(), ys[i].get_d()});
+      out.targets.push_back(round_into_footprint(inst.footprint, xs[i], ys[i], toward[i]));
       xs[i].canonicalize();
       ys[i].canonicalize();
       out.exact_targets.push_back({xs[i].get_str(), ys[i].get_str()});
     }
-    out.objective = obj.get_d();
+    out.objective = nearest_double(obj);
     return out;
   }
   return out;

@@ -7,7 +7,10 @@
 #include <cmath>
 #include <fstream>
 
+#include "formbench/lib/instance.h"
+#include "formbench/milp/formation.h"
 #include "formbench/milp/instances.h"
+#include "formbench/milp/targets_check.h"
 #include "tests/test_util.h"
 
 namespace formbench {
@@ -155,6 +158,106 @@ TEST(OptimalCli, EuclideanOnAnInfeasibleInstanceReportsAStatus) {
 TEST(BenchPolishCli, BadFacetsIsExit2) {
   const auto r = testing::run_formbench("bench-polish --spacing-facets 2");
   EXPECT_EQ(r.exit_code, 2);
+}
+
+}  // namespace
+}  // namespace formbench
+
+namespace formbench {
+namespace {
+
+// Issue 11: the exact optimum of an E1-E5 scene often lies on an edge of the footprint, and its
+// nearest double fell outside (`load` then gave a zero load and S_load far below tau_s). The
+// printed doubles must pass the checks a user applies: lib's contains, exact containment, and
+// `formbench load` with every robot inside, success and strict success. Each case below printed
+// a target outside before the fix (E5 N=5 seed 1 is the milp README's own example).
+TEST(OptimalCli, PrintedTargetsOfSceneInstancesPassLoad) {
+  struct Case {
+    const char* env;
+    int n, seed;
+  };
+  const std::string dir = temp_dir();
+  for (const Case& c : std::vector<Case>{
+           Case{"E1", 3, 5}, {"E1", 5, 1},  {"E1", 10, 4}, {"E2", 3, 2},  {"E2", 5, 1},
+           {"E2", 5, 2},     {"E2", 10, 2}, {"E3", 3, 2},  {"E3", 5, 2},  {"E3", 5, 6},
+           {"E3", 10, 4},    {"E4", 3, 2},  {"E4", 3, 6},  {"E4", 5, 2},  {"E4", 10, 2},
+           {"E5", 3, 2},     {"E5", 5, 1},  {"E5", 5, 5},  {"E5", 10, 2}, {"E5", 10, 4}}) {
+    SCOPED_TRACE(std::string(c.env) + " N=" + std::to_string(c.n) +
+                 " seed=" + std::to_string(c.seed));
+    const std::string inst_file = dir + "/scene.json", targets_file = dir + "/targets.json";
+    const auto s = run_formbench(std::string("scene --env ") + c.env + " --n " +
+                                 std::to_string(c.n) + " --seed " + std::to_string(c.seed));
+    ASSERT_EQ(s.exit_code, 0) << s.err;
+    write_text(inst_file, s.out);
+    const auto r = run_formbench("optimal --instance '" + inst_file + "' --format json");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const nlohmann::json j = nlohmann::json::parse(r.out);
+    ASSERT_EQ(j["status"], "optimal");
+    EXPECT_EQ(j["certified"], true);
+    const Instance inst = read_instance(inst_file);
+    std::vector<Vec2> t;
+    for (const auto& p : j["targets"]) t.push_back({p[0].get<double>(), p[1].get<double>()});
+    ASSERT_EQ(t.size(), static_cast<size_t>(c.n));
+    for (size_t i = 0; i < t.size(); ++i) EXPECT_TRUE(inst.footprint.contains(t[i])) << i;
+    const milp::TargetsCheck chk = milp::check_targets(inst, t);
+    EXPECT_EQ(chk.exactly_inside, c.n);
+    EXPECT_LE(chk.centroid_error, 1e-15);
+    EXPECT_LE(chk.spacing_shortfall, 1e-15);
+    EXPECT_EQ(j["targets_check"]["inside"], c.n);
+    EXPECT_EQ(j["targets_check"]["exactly_inside"], c.n);
+    EXPECT_EQ(j["targets_objective"].get<double>(), chk.l1_cost);
+    EXPECT_NEAR(chk.l1_cost, j["objective"].get<double>(), 1e-13);
+    // The certificate is still the exact targets.
+    std::vector<std::pair<std::string, std::string>> exact;
+    for (const auto& p : j["exact_targets"]) exact.push_back({p[0], p[1]});
+    EXPECT_EQ(milp::exact_feasibility_violation(inst, exact), "");
+    EXPECT_EQ(milp::exact_l1_cost(inst, exact), j["exact_objective"].get<std::string>());
+    // What `formbench load` says about the printed targets, through the binary.
+    nlohmann::json as_instance = nlohmann::json::parse(s.out);
+    as_instance["robots"] = j["targets"];
+    write_text(targets_file, as_instance.dump());
+    const auto l = run_formbench("load --instance '" + targets_file + "' --format json");
+    ASSERT_EQ(l.exit_code, 0) << l.err;
+    const nlohmann::json lj = nlohmann::json::parse(l.out);
+    EXPECT_EQ(lj["num_inside"], c.n);
+    EXPECT_EQ(lj["success"], true);
+    EXPECT_EQ(lj["strict_success"], true);
+    for (const auto& load : lj["loads"]) EXPECT_NEAR(load.get<double>(), 1.0 / c.n, 1e-9);
+  }
+}
+
+// check_targets against values known in closed form, on the triangle x, y >= 0, x + y <= 1.
+TEST(TargetsCheck, ExactMembershipCentroidAndSpacing) {
+  Instance inst;
+  inst.footprint = Footprint(Ring{{0, 0}, {1, 0}, {0, 1}});
+  inst.com = {0.25, 0.25};
+  inst.spacing = 0.1;
+  inst.robots = {{0.2, 0.2}, {0.3, 0.3}};
+  auto c = milp::check_targets(inst, {{0.2, 0.2}, {0.3, 0.3}});
+  EXPECT_EQ(c.n, 2);
+  EXPECT_EQ(c.inside, 2);
+  EXPECT_EQ(c.exactly_inside, 2);
+  EXPECT_EQ(c.l1_cost, 0.0);
+  EXPECT_LE(c.centroid_error, 1e-16);  // (0.2 + 0.3) / 2 vs 0.25 in the doubles' exact values
+  // The doubles 0.3 - 0.2 = 0.09999999999999997780 < 0.1000000000000000055 = s: exactly, this
+  // pair misses the spacing by about 3e-17.
+  EXPECT_GT(c.spacing_shortfall, 0.0);
+  EXPECT_LT(c.spacing_shortfall, 1e-16);
+  c = milp::check_targets(inst, {{0.2, 0.2}, {0.25, 0.25}});
+  EXPECT_EQ(c.l1_cost, 2 * (0.3 - 0.25));  // 0.3 - 0.25 is exact in doubles (Sterbenz)
+  EXPECT_NEAR(c.spacing_shortfall, 0.05, 1e-16);
+  EXPECT_NEAR(c.centroid_error, 0.025, 1e-16);
+  EXPECT_EQ(c.exactly_inside, 2);
+  // The doubles 0.1 and 0.9 both exceed their decimals (0.1 + 5.6e-18, 0.9 + 2.2e-17), so the
+  // point lies beyond the hypotenuse in exact arithmetic; lib's floating-point test may say
+  // either, and check_targets must report both views.
+  c = milp::check_targets(inst, {{0.1, 0.9}, {0.5, 0.1}});
+  EXPECT_EQ(c.exactly_inside, 1);
+  EXPECT_EQ(c.inside, 1 + (inst.footprint.contains({0.1, 0.9}) ? 1 : 0));
+  // A target strictly inside by a margin far above rounding passes both.
+  c = milp::check_targets(inst, {{0.1, 0.8}, {0.5, 0.1}});
+  EXPECT_EQ(c.inside, 2);
+  EXPECT_EQ(c.exactly_inside, 2);
 }
 
 }  // namespace

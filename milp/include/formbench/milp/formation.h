@@ -82,9 +82,12 @@ struct FormationResult {
   double objective = HUGE_VAL;  // total L1 transport of `targets` (exact value, rounded)
   double bound = -HUGE_VAL;     // best lower bound (the safe bound when certified)
   double gap = HUGE_VAL;        // (objective - bound) / max(|objective|, 1e-9), 0 when closed
-  std::vector<Vec2> targets;    // robot order; empty without an incumbent
-  // The same targets as exact rationals "p/q": they satisfy every constraint exactly (doubles
-  // are their nearest roundings, within one ulp, which can miss the centroid by ~1e-17).
+  // Robot order; empty without an incumbent. When exact_feasible: exact_targets rounded into F
+  // (each inside F exactly and by Footprint::contains; a few ulps from the rationals, so the
+  // centroid and the spacing can miss by ~1e-16; targets_check.h measures it).
+  std::vector<Vec2> targets;
+  // The same targets as exact rationals "p/q": they satisfy every constraint exactly (the
+  // certificate is about these).
   std::vector<std::pair<std::string, std::string>> exact_targets;
   long nodes = 0;
   long lp_iterations = 0;
