@@ -36,6 +36,7 @@ add_executable(formbench
   src/cli_common.cc
   src/cmd_scene.cc
   src/cmd_optimal.cc
+  src/cmd_bench_milp.cc
   src/cmd_formation.cc
   src/cmd_policy.cc
   src/cmd_bench.cc

@@ -1,5 +1,5 @@
-// `formbench optimal` (SPEC §7) and `formbench bench-milp`, the formbench-vs-CBC benchmark of
-// the exact solver (issue 3).
+// `formbench optimal` (SPEC §7) and `formbench bench-polish`; `formbench bench-milp` is in
+// cmd_bench_milp.cc.
 #include <algorithm>
 #include <cmath>
 #include <fstream>
@@ -9,7 +9,9 @@
 
 #include <fmt/format.h>
 
-#include "cli_common.h"
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include "formbench/lib/error.h"
 #include "formbench/lib/instance.h"
 #include "formbench/lib/load_model.h"
@@ -19,16 +21,16 @@
 #include "formbench/milp/formation.h"
 #include "formbench/milp/instances.h"
 #include "formbench/milp/targets_check.h"
+#include "milp_cli.h"
 
 namespace formbench::cli {
-namespace {
 
 nlohmann::json finite_or_null(double v) {
   return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
 }
 
-nlohmann::json result_json(const Instance& inst, const milp::FormationResult& r,
-                           int spacing_facets) {
+static nlohmann::json result_json(const Instance& inst, const milp::FormationResult& r,
+                                  int spacing_facets) {
   nlohmann::json targets = nlohmann::json::array(), exact = nlohmann::json::array();
   for (const Vec2& t : r.targets) targets.push_back({t.x, t.y});
   for (const auto& [x, y] : r.exact_targets) exact.push_back({x, y});
@@ -68,16 +70,16 @@ nlohmann::json result_json(const Instance& inst, const milp::FormationResult& r,
   return j;
 }
 
-// "rect,star" -> the benchmark footprint shapes (InputError on an unknown name).
 std::vector<milp::InstanceShape> parse_shape_list(const std::string& list) {
   std::vector<milp::InstanceShape> shapes;
   std::stringstream ss(list);
   std::string s;
   while (std::getline(ss, s, ',')) shapes.push_back(milp::parse_instance_shape(s));
+  require(!shapes.empty(), "--shapes is empty");
   return shapes;
 }
 
-std::vector<int> parse_int_list(const std::string& s, const std::string& what) {
+std::vector<int> parse_int_list(const std::string& s, const std::string& what, int max_value) {
   std::vector<int> out;
   std::stringstream ss(s);
   std::string item;
@@ -85,17 +87,18 @@ std::vector<int> parse_int_list(const std::string& s, const std::string& what) {
     try {
       size_t used = 0;
       const int v = std::stoi(item, &used);
-      require(used == item.size() && v >= 1, "");
+      require(used == item.size() && v >= 1 && v <= max_value, "");
       out.push_back(v);
     } catch (const std::exception&) {
-      throw InputError(what + ": '" + item + "' is not a positive integer");
+      throw InputError(what + ": '" + item + "' is not an integer in [1, " +
+                       std::to_string(max_value) + "]");
     }
   }
   require(!out.empty(), what + " is empty");
   return out;
 }
 
-nlohmann::json polish_json(const milp::PolishResult& p) {
+static nlohmann::json polish_json(const milp::PolishResult& p) {
   nlohmann::json targets = nlohmann::json::array();
   for (const Vec2& t : p.targets) targets.push_back({t.x, t.y});
   return {{"status", milp::polish_status_name(p.status)},
@@ -119,9 +122,47 @@ double median(std::vector<double> v) {
   return v.size() % 2 ? v[k] : 0.5 * (v[k - 1] + v[k]);
 }
 
-}  // namespace
+void check_output_path(const std::string& path, const std::string& what) {
+  struct stat st;
+  if (::stat(path.c_str(), &st) == 0 && !S_ISREG(st.st_mode))
+    throw InputError(path + ": " + what + " exists and is not a regular file");
+  const size_t slash = path.find_last_of('/');
+  const std::string dir = slash == std::string::npos ? "." : path.substr(0, slash + 1);
+  if (::stat(dir.c_str(), &st) != 0 || !S_ISDIR(st.st_mode))
+    throw InputError(path + ": the directory of " + what + " does not exist");
+  if (::access(dir.c_str(), W_OK) != 0)
+    throw InputError(path + ": the directory of " + what + " is not writable");
+}
 
-void add_milp_commands(CLI::App& app, Action* action) {
+// Until lib's write_file_atomic(path, writer) (branch reliability) lands on main.
+void write_stream_atomically(const std::string& path,
+                             const std::function<void(std::ostream&)>& write) {
+  check_output_path(path, "the output file");
+  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) throw InputError(path + ": cannot write file");
+    try {
+      write(out);
+    } catch (...) {
+      std::remove(tmp.c_str());
+      throw;
+    }
+    out.flush();
+    if (!out) {
+      std::remove(tmp.c_str());
+      throw InputError(path + ": write failed");
+    }
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    std::remove(tmp.c_str());
+    throw InputError(path + ": cannot move the finished file into place");
+  }
+}
+
+namespace {
+
+void add_optimal_command(CLI::App& app, Action* action) {
   {
     struct Opts {
       std::string instance, export_lp, export_mps;
@@ -149,9 +190,11 @@ void add_milp_commands(CLI::App& app, Action* action) {
       o->settings.certify = !o->no_certify;
       const int facets = static_cast<int>(o->settings.spacing_facets);
       if (!o->export_lp.empty())
-        write_file_atomically(o->export_lp, milp::milp_as_lp(inst, facets));
+        write_stream_atomically(o->export_lp,
+                                [&](std::ostream& out) { milp::write_milp_lp(out, inst, facets); });
       if (!o->export_mps.empty())
-        write_file_atomically(o->export_mps, milp::milp_as_mps(inst, facets));
+        write_stream_atomically(
+            o->export_mps, [&](std::ostream& out) { milp::write_milp_mps(out, inst, facets); });
       const milp::FormationResult r = milp::closest_balanced_formation(inst, o->settings);
       if (!r.call_ok) throw InputError(o->instance + ": " + r.call_error);
       std::optional<milp::PolishResult> polish;
@@ -202,102 +245,9 @@ void add_milp_commands(CLI::App& app, Action* action) {
       return 0;
     });
   }
-  {
-    struct Opts {
-      std::string ns = "3,5,10,15,20", shapes = "rect,star", csv;
-      int instances = 20;
-      std::uint64_t seed = 1;
-      double time_limit = 60;
-      bool skip_cbc = false;
-      Format format = Format::kText;
-    };
-    auto o = std::make_shared<Opts>();
-    CLI::App* cmd = app.add_subcommand(
-        "bench-milp", "Benchmark the exact solver against CBC on seeded instances");
-    cmd->add_option("--n", o->ns, "Team sizes, comma separated")->capture_default_str();
-    cmd->add_option("--shapes", o->shapes, "Footprints: rect (Table IV), star (E5 with cavities)")
-        ->capture_default_str();
-    cmd->add_option("--instances", o->instances, "Instances per N and shape")
-        ->capture_default_str();
-    cmd->add_option("--seed", o->seed, "First seed")->capture_default_str();
-    cmd->add_option("--time-limit", o->time_limit, "Per-solve limit for both solvers, seconds")
-        ->capture_default_str();
-    cmd->add_option("--csv", o->csv, "Write every run to this CSV file");
-    cmd->add_flag("--skip-cbc", o->skip_cbc, "Time formbench alone (CBC columns stay empty)");
-    add_format_option(cmd, &o->format);
-    on_run(cmd, action, [o]() {
-      const std::vector<int> ns = parse_int_list(o->ns, "--n");
-      require(o->instances >= 1, "--instances must be at least 1");
-      const std::vector<milp::InstanceShape> shapes = parse_shape_list(o->shapes);
-      milp::Settings settings = milp::default_settings();
-      settings.time_limit_s = o->time_limit;
-      std::ostringstream csv;
-      csv << "shape,n,seed,formbench_status,formbench_objective,formbench_time_s,formbench_nodes,"
-             "certified,cbc_status,cbc_objective,cbc_time_s,agree\n";
-      nlohmann::json rows = nlohmann::json::array();
-      if (o->format == Format::kText)
-        std::cout << "shape  N  runs | formbench median/max s | CBC median/max s | median ratio "
-                     "| optimal fb/cbc | certified | disagree\n";
-      for (milp::InstanceShape shape : shapes)
-        for (int n : ns) {
-          std::vector<double> tf, tc, ratio;
-          int opt_f = 0, opt_c = 0, cert = 0, disagree = 0;
-          for (int k = 0; k < o->instances; ++k) {
-            const std::uint64_t seed = o->seed + static_cast<std::uint64_t>(k);
-            const Instance inst = milp::benchmark_instance(shape, n, seed);
-            const milp::FormationResult r = milp::closest_balanced_formation(inst, settings);
-            milp::CbcResult c;
-            if (!o->skip_cbc) {
-              c = milp::solve_with_cbc(inst, o->time_limit);
-              require(c.ran, "bench-milp: " + c.message);
-            }
-            const bool fo = r.status == milp::SolveStatus::kOptimal;
-            const bool co = c.status == "optimal";
-            const bool agree =
-                (fo && co && std::fabs(r.objective - c.objective) <= 1e-6) ||
-                (r.status == milp::SolveStatus::kInfeasible && c.status == "infeasible");
-            opt_f += fo || r.status == milp::SolveStatus::kInfeasible;
-            opt_c += co || c.status == "infeasible";
-            cert += r.certified;
-            if (fo && co && !agree) ++disagree;
-            tf.push_back(r.time_s);
-            tc.push_back(c.time_s);
-            ratio.push_back(c.time_s / std::max(r.time_s, 1e-6));
-            csv << (shape == milp::InstanceShape::kRectangles ? "rect" : "star") << "," << n << ","
-                << seed << "," << milp::status_name(r.status) << ","
-                << fmt::format("{:.12g}", r.objective) << "," << r.time_s << "," << r.nodes << ","
-                << r.certified << "," << c.status << "," << fmt::format("{:.12g}", c.objective)
-                << "," << c.time_s << "," << agree << "\n";
-            std::cerr << "." << std::flush;
-          }
-          std::cerr << "\n";
-          const char* sname = shape == milp::InstanceShape::kRectangles ? "rect" : "star";
-          nlohmann::json row = {{"shape", sname},
-                                {"n", n},
-                                {"runs", o->instances},
-                                {"formbench_median_s", median(tf)},
-                                {"formbench_max_s", *std::max_element(tf.begin(), tf.end())},
-                                {"cbc_median_s", median(tc)},
-                                {"cbc_max_s", *std::max_element(tc.begin(), tc.end())},
-                                {"median_ratio", median(ratio)},
-                                {"formbench_proven", opt_f},
-                                {"cbc_proven", opt_c},
-                                {"certified", cert},
-                                {"disagree", disagree}};
-          rows.push_back(row);
-          if (o->format == Format::kText)
-            std::cout << fmt::format(
-                "{:5} {:2} {:5} | {:10.4f} {:10.4f} | {:7.3f} {:7.3f} | {:10.1f}x | {:5}/{:<5} | "
-                "{:5} | {}\n",
-                sname, n, o->instances, median(tf), row["formbench_max_s"].get<double>(),
-                median(tc), row["cbc_max_s"].get<double>(), median(ratio), opt_f, opt_c, cert,
-                disagree);
-        }
-      if (!o->csv.empty()) write_file_atomically(o->csv, csv.str());
-      if (o->format == Format::kJson) print_json({{"rows", rows}});
-      return 0;
-    });
-  }
+}
+
+void add_bench_polish_command(CLI::App& app, Action* action) {
   {
     struct Opts {
       std::string ns = "3,5", shapes = "rect,star";
@@ -325,8 +275,9 @@ void add_milp_commands(CLI::App& app, Action* action) {
         ->capture_default_str();
     add_format_option(cmd, &o->format);
     on_run(cmd, action, [o]() {
-      const std::vector<int> ns = parse_int_list(o->ns, "--n");
+      const std::vector<int> ns = parse_int_list(o->ns, "--n", 200);
       require(o->instances >= 1, "--instances must be at least 1");
+      require(std::isfinite(o->spacing_scale), "--spacing-scale must be a number in [0, 100]");
       const std::vector<milp::InstanceShape> shapes = parse_shape_list(o->shapes);
       milp::PolishSettings ps;
       ps.milp.spacing_facets = o->facets;
@@ -384,6 +335,14 @@ void add_milp_commands(CLI::App& app, Action* action) {
       return 0;
     });
   }
+}
+
+}  // namespace
+
+void add_milp_commands(CLI::App& app, Action* action) {
+  add_optimal_command(app, action);
+  add_bench_milp_command(app, action);
+  add_bench_polish_command(app, action);
 }
 
 }  // namespace formbench::cli

@@ -23,7 +23,7 @@ CbcResult solve_with_cbc(const Instance& instance, double time_limit_s,
   const std::string mps = std::string(dir) + "/model.mps", sol = std::string(dir) + "/model.sol";
   {
     std::ofstream f(mps);
-    f << milp_as_mps(instance, spacing_facets);
+    write_milp_mps(f, instance, spacing_facets);
   }
   std::ostringstream cmd;
   cmd << "cbc " << mps << " -ratioGap 0 -allowableGap 1e-9 -sec " << time_limit_s << " "

@@ -6,3 +6,4 @@ formbench_add_test(milp_formation_cbc_test formation_cbc_test.cc LIBS formbench:
 formbench_add_test(milp_brute_force_test brute_force_test.cc LIBS formbench::milp CGAL::CGAL)
 formbench_add_test(milp_cli_test cli_test.cc LIBS formbench::milp)
 formbench_add_test(milp_euclidean_polish_test euclidean_polish_test.cc LIBS formbench::milp)
+formbench_add_test(milp_bench_milp_cli_test bench_milp_cli_test.cc LIBS formbench::milp)

@@ -99,8 +99,9 @@ TEST(OptimalCli, TextFormatAndBenchCommandRun) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const nlohmann::json j = nlohmann::json::parse(r.out);
   ASSERT_EQ(j["rows"].size(), 1u);
-  EXPECT_EQ(j["rows"][0]["disagree"], 0);
-  EXPECT_EQ(j["rows"][0]["certified"], 2);
+  EXPECT_EQ(j["rows"][0]["cbc"]["disagree"], 0);
+  EXPECT_EQ(j["rows"][0]["cbc"]["proven"], 2);
+  EXPECT_EQ(j["rows"][0]["formbench"]["certified"], 2);
 }
 
 }  // namespace

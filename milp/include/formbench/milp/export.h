@@ -2,6 +2,7 @@
 // HiGHS can solve the same problem for comparison (SPEC §3).
 #pragma once
 
+#include <iosfwd>
 #include <string>
 
 #include "formbench/lib/instance.h"
@@ -15,8 +16,13 @@ namespace formbench::milp {
 // spacing_facets = 4, the L-infinity case; K facet normals otherwise, see Settings). Every M is
 // the tightest the bounding box allows, so the LP relaxations are as strong as big-M permits.
 // Numbers are printed with 17 significant digits (round-trip exact for doubles).
-std::string milp_as_lp(const Instance& instance, int spacing_facets = 4);  // CPLEX LP format
-std::string milp_as_mps(const Instance& instance,
-                        int spacing_facets = 4);  // MPS, no spaces in names
+// The writers stream the model row by row (column by column for MPS) and hold O(N) memory; the
+// string forms are for small instances (tests).
+void write_milp_lp(std::ostream& out, const Instance& instance,
+                   int spacing_facets = 4);  // CPLEX LP format
+void write_milp_mps(std::ostream& out, const Instance& instance,
+                    int spacing_facets = 4);  // MPS, no spaces in names
+std::string milp_as_lp(const Instance& instance, int spacing_facets = 4);
+std::string milp_as_mps(const Instance& instance, int spacing_facets = 4);
 
 }  // namespace formbench::milp

@@ -1,0 +1,145 @@
+// `formbench bench-milp` and the MILP output paths through the real binary: bad options exit 2
+// with one line before any work (issue 11), the three solvers side by side with a CSV of every
+// solve (issue 13), and the export streamed in memory below the size of the file it writes.
+#include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cstdlib>
+#include <sstream>
+
+#include "formbench/lib/instance.h"
+#include "formbench/milp/instances.h"
+#include "tests/test_util.h"
+
+namespace formbench {
+namespace {
+
+using testing::read_text;
+using testing::run_formbench;
+using testing::temp_dir;
+using testing::write_text;
+
+int lines(const std::string& s) { return static_cast<int>(std::count(s.begin(), s.end(), '\n')); }
+
+void expect_refused(const std::string& args, const std::string& needle) {
+  SCOPED_TRACE(args);
+  const auto r = run_formbench(args);
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_TRUE(r.out.empty()) << r.out;
+  EXPECT_EQ(lines(r.err), 1) << r.err;  // one line, and no progress dots: refused before work
+  EXPECT_NE(r.err.find(needle), std::string::npos) << r.err;
+}
+
+TEST(BenchMilpCli, BadOptionsExitTwoBeforeAnyWork) {
+  // A workload that would take minutes if it started.
+  const std::string big = "bench-milp --n 20 --instances 1000 --shapes rect --solvers formbench ";
+  expect_refused(big + "--time-limit -1", "time-limit");
+  expect_refused(big + "--time-limit nan", "time-limit");
+  expect_refused(big + "--reference-time-limit nan", "reference-time-limit");
+  expect_refused("bench-milp --shapes ''", "--shapes is empty");
+  expect_refused("bench-milp --shapes rect,hexagon", "hexagon");
+  expect_refused("bench-milp --n 201", "--n");
+  expect_refused("bench-milp --solvers cbc,formbench", "--solvers");
+  expect_refused("bench-milp --solvers formbench,gurobi", "gurobi");
+  expect_refused("bench-polish --spacing-scale nan", "spacing-scale");
+  expect_refused("bench-polish --shapes ''", "--shapes is empty");
+  const std::string dir = temp_dir();
+  expect_refused(big + "--csv /nonexistent/dir/x.csv", "does not exist");
+  expect_refused(big + "--csv '" + dir + "'", "not a regular file");
+  const std::string fifo = dir + "/fifo";
+  ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
+  expect_refused(big + "--csv '" + fifo + "'", "not a regular file");
+  struct stat st;
+  ASSERT_EQ(stat(fifo.c_str(), &st), 0);
+  EXPECT_TRUE(S_ISFIFO(st.st_mode));  // left as it was
+  if (geteuid() != 0) {
+    const std::string ro = dir + "/ro";
+    ASSERT_EQ(mkdir(ro.c_str(), 0500), 0);
+    expect_refused(big + "--csv '" + ro + "/x.csv'", "not writable");
+  }
+}
+
+TEST(OptimalCli, ExportRefusesNonRegularTargets) {
+  const std::string dir = temp_dir();
+  write_text(dir + "/ok.json",
+             R"({"footprint": {"rectangles": [[0,0,1,1]]}, "robots": [[0.5,0.5]]})");
+  const std::string fifo = dir + "/fifo";
+  ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
+  for (const char* opt : {"--export-lp", "--export-mps"}) {
+    const auto r =
+        run_formbench("optimal --instance '" + dir + "/ok.json' " + opt + " '" + fifo + "'");
+    EXPECT_EQ(r.exit_code, 2) << r.err;
+    EXPECT_NE(r.err.find("not a regular file"), std::string::npos) << r.err;
+    struct stat st;
+    ASSERT_EQ(stat(fifo.c_str(), &st), 0);
+    EXPECT_TRUE(S_ISFIFO(st.st_mode));
+  }
+}
+
+// The big-M file of N = 600 is about 90 MB; the exporter built it in memory (the model rows, then
+// the whole text), so the process peaked well above the file's size. Streamed, the peak stays
+// far below it. Peak RSS of the child as /usr/bin/time reports it (kB).
+TEST(OptimalCli, ExportStreamsBelowTheFileSize) {
+  if (std::system("test -x /usr/bin/time") != 0) GTEST_SKIP() << "/usr/bin/time not installed";
+  const std::string dir = temp_dir();
+  std::ostringstream robots;
+  for (int i = 0; i < 600; ++i)
+    robots << (i ? "," : "") << "[" << (i % 30) * 0.3 + 0.05 << "," << (i / 30) * 0.3 + 0.05 << "]";
+  write_text(dir + "/big.json",
+             R"({"footprint": {"rectangles": [[0,0,9,6]]}, "robots": [)" + robots.str() + "]}");
+  for (const char* opt : {"--export-lp", "--export-mps"}) {
+    SCOPED_TRACE(opt);
+    const std::string file = dir + "/m.out";
+    const std::string cmd =
+        "/usr/bin/time -f %M -o '" + dir + "/rss' '" FORMBENCH_BINARY "' optimal --instance '" +
+        dir + "/big.json' --node-limit 1 " + "--no-certify " + opt + " '" + file + "' > /dev/null";
+    ASSERT_EQ(std::system(cmd.c_str()), 0);
+    const double peak_mb = std::atof(read_text(dir + "/rss").c_str()) / 1024;
+    struct stat st;
+    ASSERT_EQ(stat(file.c_str(), &st), 0);
+    const double file_mb = static_cast<double>(st.st_size) / (1024 * 1024);
+    EXPECT_GT(file_mb, 60);
+    EXPECT_LT(peak_mb, 0.5 * file_mb) << "peak " << peak_mb << " MB, file " << file_mb << " MB";
+    std::remove(file.c_str());
+  }
+}
+
+// The three solvers side by side on rect, an E-scene class and the cycled scenes: a table row
+// per class and N, every solve in the CSV, no disagreement (the solvers are independent).
+TEST(BenchMilpCli, ThreeSolversSideBySideWithCsv) {
+  const std::string dir = temp_dir();
+  const auto r = run_formbench(
+      "bench-milp --n 3 --instances 2 --shapes rect,E2,scene --solvers formbench,cbc,highs "
+      "--time-limit 20 --format json --csv '" +
+      dir + "/all.csv'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["rows"].size(), 3u);
+  EXPECT_EQ(j["disagreements"], 0);
+  for (const auto& row : j["rows"]) {
+    SCOPED_TRACE(row.dump());
+    EXPECT_EQ(row["formbench"]["proven"], 2);
+    EXPECT_EQ(row["formbench"]["certified"], 2);
+    for (const char* s : {"cbc", "highs"}) {
+      EXPECT_EQ(row[s]["proven"], 2);
+      EXPECT_EQ(row[s]["both_proven"], 2);
+      EXPECT_LE(row[s]["max_disagreement"].get<double>(), 1e-6);
+      EXPECT_GT(row[s]["median_ratio_to_formbench"].get<double>(), 0);
+    }
+  }
+  const std::string csv = read_text(dir + "/all.csv");
+  EXPECT_EQ(lines(csv), 1 + 3 * 2 * 3);
+  EXPECT_EQ(csv.rfind("class,n,seed,env,solver,status,objective,time_s,nodes,certified\n", 0), 0u);
+  EXPECT_NE(csv.find("E2,3,1,E2,highs,optimal,"), std::string::npos) << csv;
+  EXPECT_NE(csv.find("scene,3,2,E2,cbc,optimal,"), std::string::npos) << csv;  // seed 2 -> E2
+  // The text table: a header, a separator and one row per class and N.
+  const auto t = run_formbench("bench-milp --n 3 --instances 1 --shapes star --solvers formbench");
+  ASSERT_EQ(t.exit_code, 0) << t.err;
+  EXPECT_EQ(lines(t.out), 3) << t.out;
+  EXPECT_NE(t.out.find("| star | 3 | 1 | 1/1 |"), std::string::npos) << t.out;
+}
+
+}  // namespace
+}  // namespace formbench
