@@ -18,6 +18,7 @@
 
 #include "formbench/lib/error.h"
 #include "formbench/lib/instance.h"
+#include "formbench/lib/io.h"
 #include "formbench/lib/scene.h"
 #include "formbench/milp/cbc.h"
 #include "formbench/milp/export.h"
@@ -377,33 +378,12 @@ void csv_row(std::ostream& csv, const std::string& cls, int n, std::uint64_t see
   csv.flush();
 }
 
-int run_bench_milp(const BenchOptions& o) {
-  const std::vector<int> ns = parse_int_list(o.ns, "--n", 200);
-  require(o.instances >= 1, "--instances must be at least 1");
-  const std::vector<InstanceClass> classes = parse_classes(o.shapes);
-  std::vector<std::string> solvers = parse_solvers(o.solvers);
-  if (o.skip_cbc) solvers.erase(std::remove(solvers.begin(), solvers.end(), "cbc"), solvers.end());
-  milp::Settings settings = milp::default_settings();
-  settings.time_limit_s = o.time_limit;
-  milp::validate_settings(settings);
-  const double ref_limit = o.reference_given ? o.reference_time_limit : o.time_limit;
-  require(std::isfinite(ref_limit) && ref_limit > 0 && ref_limit <= 1e6,
-          "option --reference-time-limit must lie in (0, 1e6]");
-  check_solvers_available(solvers);
-  // The CSV goes to a temporary file beside its target from the start (so an unwritable path
-  // is refused before any work) and is renamed into place at the end.
-  std::ofstream csv;
-  std::string csv_tmp;
-  if (!o.csv.empty()) {
-    check_output_path(o.csv, "--csv");
-    csv_tmp = o.csv + ".tmp." + std::to_string(::getpid());
-    csv.open(csv_tmp, std::ios::binary | std::ios::trunc);
-    if (!csv) throw InputError(o.csv + ": cannot write file");
-    csv << "class,n,seed,env,solver,status,objective,time_s,nodes,certified\n";
-  }
-  nlohmann::json rows = nlohmann::json::array();
+// Solves every class x N x instance with every solver; prints the text table as it goes.
+void run_cells(const BenchOptions& o, const std::vector<InstanceClass>& classes,
+               const std::vector<int>& ns, const std::vector<std::string>& solvers,
+               const milp::Settings& settings, double ref_limit, std::ostream* csv,
+               nlohmann::json* rows, int* flagged) {
   if (o.format == Format::kText) std::cout << table_header(solvers) << std::flush;
-  int flagged = 0;
   for (const InstanceClass& cls : classes)
     for (int n : ns) {
       Cell cell;
@@ -421,7 +401,7 @@ int run_bench_milp(const BenchOptions& o) {
           if (r.status == "error")
             std::cerr << "\nbench-milp: " << s << " failed on " << cls.name << " N=" << n
                       << " seed " << seed << ": " << r.message << "\n";
-          if (csv.is_open()) csv_row(csv, cls.name, n, seed, env, s, r);
+          if (csv) csv_row(*csv, cls.name, n, seed, env, s, r);
           cell.by_solver[s].push_back(r);
         }
         const Outcome& fb = cell.by_solver["formbench"].back();
@@ -430,7 +410,7 @@ int run_bench_milp(const BenchOptions& o) {
           const Outcome& other = cell.by_solver[s].back();
           const double d = disagreement(fb, other);
           if (!std::isnan(d) && d > kDisagreeTolerance) {
-            ++flagged;
+            ++*flagged;
             std::cerr << fmt::format(
                 "\n*** DISAGREEMENT *** {} N={} seed {}: formbench {} {} vs {} {} {} (|diff| "
                 "{:.3g} > {:g})\n",
@@ -442,16 +422,37 @@ int run_bench_milp(const BenchOptions& o) {
       }
       std::cerr << "\n";
       const nlohmann::json row = cell_json(cell, solvers);
-      rows.push_back(row);
+      rows->push_back(row);
       if (o.format == Format::kText) std::cout << table_row(row, solvers) << std::flush;
     }
-  if (csv.is_open()) {
-    csv.close();
-    if (!csv || std::rename(csv_tmp.c_str(), o.csv.c_str()) != 0) {
-      std::remove(csv_tmp.c_str());
-      throw InputError(o.csv + ": cannot write the CSV file");
-    }
-  }
+}
+
+int run_bench_milp(const BenchOptions& o) {
+  const std::vector<int> ns = parse_int_list(o.ns, "--n", 200);
+  require(o.instances >= 1, "--instances must be at least 1");
+  const std::vector<InstanceClass> classes = parse_classes(o.shapes);
+  std::vector<std::string> solvers = parse_solvers(o.solvers);
+  if (o.skip_cbc) solvers.erase(std::remove(solvers.begin(), solvers.end(), "cbc"), solvers.end());
+  milp::Settings settings = milp::default_settings();
+  settings.time_limit_s = o.time_limit;
+  milp::validate_settings(settings);
+  const double ref_limit = o.reference_given ? o.reference_time_limit : o.time_limit;
+  require(std::isfinite(ref_limit) && ref_limit > 0 && ref_limit <= 1e6,
+          "option --reference-time-limit must lie in (0, 1e6]");
+  check_solvers_available(solvers);
+  if (!o.csv.empty()) check_output_path(o.csv);
+  // Every solve is streamed into the CSV's temporary file as it finishes (lib's atomic writer
+  // renames it into place at the end).
+  nlohmann::json rows = nlohmann::json::array();
+  int flagged = 0;
+  auto run_all = [&](std::ostream* csv) {
+    if (csv) *csv << "class,n,seed,env,solver,status,objective,time_s,nodes,certified\n";
+    run_cells(o, classes, ns, solvers, settings, ref_limit, csv, &rows, &flagged);
+  };
+  if (o.csv.empty())
+    run_all(nullptr);
+  else
+    write_file_atomic(o.csv, [&](std::ostream& csv) { run_all(&csv); });
   if (flagged)
     std::cerr << "bench-milp: *** " << flagged << " DISAGREEMENT(S) beyond " << kDisagreeTolerance
               << " (see above) ***\n";

@@ -9,11 +9,9 @@
 
 #include <fmt/format.h>
 
-#include <sys/stat.h>
-#include <unistd.h>
-
 #include "formbench/lib/error.h"
 #include "formbench/lib/instance.h"
+#include "formbench/lib/io.h"
 #include "formbench/lib/load_model.h"
 #include "formbench/milp/cbc.h"
 #include "formbench/milp/euclidean_polish.h"
@@ -122,44 +120,6 @@ double median(std::vector<double> v) {
   return v.size() % 2 ? v[k] : 0.5 * (v[k - 1] + v[k]);
 }
 
-void check_output_path(const std::string& path, const std::string& what) {
-  struct stat st;
-  if (::stat(path.c_str(), &st) == 0 && !S_ISREG(st.st_mode))
-    throw InputError(path + ": " + what + " exists and is not a regular file");
-  const size_t slash = path.find_last_of('/');
-  const std::string dir = slash == std::string::npos ? "." : path.substr(0, slash + 1);
-  if (::stat(dir.c_str(), &st) != 0 || !S_ISDIR(st.st_mode))
-    throw InputError(path + ": the directory of " + what + " does not exist");
-  if (::access(dir.c_str(), W_OK) != 0)
-    throw InputError(path + ": the directory of " + what + " is not writable");
-}
-
-// Until lib's write_file_atomic(path, writer) (branch reliability) lands on main.
-void write_stream_atomically(const std::string& path,
-                             const std::function<void(std::ostream&)>& write) {
-  check_output_path(path, "the output file");
-  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw InputError(path + ": cannot write file");
-    try {
-      write(out);
-    } catch (...) {
-      std::remove(tmp.c_str());
-      throw;
-    }
-    out.flush();
-    if (!out) {
-      std::remove(tmp.c_str());
-      throw InputError(path + ": write failed");
-    }
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    throw InputError(path + ": cannot move the finished file into place");
-  }
-}
-
 namespace {
 
 void add_optimal_command(CLI::App& app, Action* action) {
@@ -190,11 +150,11 @@ void add_optimal_command(CLI::App& app, Action* action) {
       o->settings.certify = !o->no_certify;
       const int facets = static_cast<int>(o->settings.spacing_facets);
       if (!o->export_lp.empty())
-        write_stream_atomically(o->export_lp,
-                                [&](std::ostream& out) { milp::write_milp_lp(out, inst, facets); });
+        write_file_atomic(o->export_lp,
+                          [&](std::ostream& out) { milp::write_milp_lp(out, inst, facets); });
       if (!o->export_mps.empty())
-        write_stream_atomically(
-            o->export_mps, [&](std::ostream& out) { milp::write_milp_mps(out, inst, facets); });
+        write_file_atomic(o->export_mps,
+                          [&](std::ostream& out) { milp::write_milp_mps(out, inst, facets); });
       const milp::FormationResult r = milp::closest_balanced_formation(inst, o->settings);
       if (!r.call_ok) throw InputError(o->instance + ": " + r.call_error);
       std::optional<milp::PolishResult> polish;

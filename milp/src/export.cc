@@ -75,8 +75,9 @@ class BigM {
   }
 
   // Variables in order: X, Y, u, v of each robot; then z_i_k; then w_i_j_d.
+  // (continuous_only: X, Y, u, v alone.)
   template <class F>
-  void for_each_var(F&& f) const {
+  void for_each_var(F&& f, bool continuous_only = false) const {
     const Box bb = m_.bbox;
     for (int i = 0; i < m_.n; ++i) {
       const std::string s = std::to_string(i);
@@ -86,6 +87,7 @@ class BigM {
       f(Var{"u" + s, 0, std::max(std::fabs(p.x - bb.min.x), std::fabs(p.x - bb.max.x)), false, 1});
       f(Var{"v" + s, 0, std::max(std::fabs(p.y - bb.min.y), std::fabs(p.y - bb.max.y)), false, 1});
     }
+    if (continuous_only) return;
     for (int i = 0; i < m_.n; ++i)
       for (size_t k = 0; k < m_.regions.size(); ++k)
         f(Var{"z" + std::to_string(i) + "_" + std::to_string(k), 0, 1, true, 0});
@@ -276,10 +278,12 @@ void write_milp_lp(std::ostream& o, const Instance& instance, int spacing_facets
   o << "Minimize\n obj: ";
   std::vector<BigM::Term> obj;
   std::string first_var;
-  b.for_each_var([&](const BigM::Var& v) {
-    if (first_var.empty()) first_var = v.name;
-    if (v.cost != 0) obj.push_back({v.name, v.cost});
-  });
+  b.for_each_var(
+      [&](const BigM::Var& v) {
+        if (first_var.empty()) first_var = v.name;
+        if (v.cost != 0) obj.push_back({v.name, v.cost});
+      },
+      true);
   write_terms(o, obj, first_var);
   o << "\nSubject To\n";
   b.for_each_row([&](const BigM::Row& r) {
@@ -288,9 +292,11 @@ void write_milp_lp(std::ostream& o, const Instance& instance, int spacing_facets
     o << (r.sense == 'E' ? " = " : r.sense == 'G' ? " >= " : " <= ") << num(r.rhs) << "\n";
   });
   o << "Bounds\n";
-  b.for_each_var([&](const BigM::Var& v) {
-    if (!v.binary) o << " " << num(v.lo) << " <= " << v.name << " <= " << num(v.hi) << "\n";
-  });
+  b.for_each_var(
+      [&](const BigM::Var& v) {
+        if (!v.binary) o << " " << num(v.lo) << " <= " << v.name << " <= " << num(v.hi) << "\n";
+      },
+      true);
   o << "Binaries\n";
   b.for_each_var([&](const BigM::Var& v) {
     if (v.binary) o << " " << v.name << "\n";

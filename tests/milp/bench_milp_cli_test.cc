@@ -46,18 +46,18 @@ TEST(BenchMilpCli, BadOptionsExitTwoBeforeAnyWork) {
   expect_refused("bench-polish --spacing-scale nan", "spacing-scale");
   expect_refused("bench-polish --shapes ''", "--shapes is empty");
   const std::string dir = temp_dir();
-  expect_refused(big + "--csv /nonexistent/dir/x.csv", "does not exist");
-  expect_refused(big + "--csv '" + dir + "'", "not a regular file");
+  expect_refused(big + "--csv /nonexistent/dir/x.csv", "cannot write file");
+  expect_refused(big + "--csv '" + dir + "'", "exists and is");
   const std::string fifo = dir + "/fifo";
   ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
-  expect_refused(big + "--csv '" + fifo + "'", "not a regular file");
+  expect_refused(big + "--csv '" + fifo + "'", "a FIFO");
   struct stat st;
   ASSERT_EQ(stat(fifo.c_str(), &st), 0);
   EXPECT_TRUE(S_ISFIFO(st.st_mode));  // left as it was
   if (geteuid() != 0) {
     const std::string ro = dir + "/ro";
     ASSERT_EQ(mkdir(ro.c_str(), 0500), 0);
-    expect_refused(big + "--csv '" + ro + "/x.csv'", "not writable");
+    expect_refused(big + "--csv '" + ro + "/x.csv'", "cannot write file");
   }
 }
 
@@ -71,7 +71,7 @@ TEST(OptimalCli, ExportRefusesNonRegularTargets) {
     const auto r =
         run_formbench("optimal --instance '" + dir + "/ok.json' " + opt + " '" + fifo + "'");
     EXPECT_EQ(r.exit_code, 2) << r.err;
-    EXPECT_NE(r.err.find("not a regular file"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("a FIFO"), std::string::npos) << r.err;
     struct stat st;
     ASSERT_EQ(stat(fifo.c_str(), &st), 0);
     EXPECT_TRUE(S_ISFIFO(st.st_mode));
