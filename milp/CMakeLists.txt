@@ -16,6 +16,7 @@ add_library(formbench_milp
   src/cuts.cc
   src/propagation.cc
   src/exact.cc
+  src/rounding.cc
   src/export.cc
   src/cbc.cc
   src/instances.cc

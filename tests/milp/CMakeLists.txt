@@ -10,3 +10,4 @@ formbench_add_test(milp_euclidean_polish_test euclidean_polish_test.cc LIBS form
 pkg_check_modules(GMPXX_TEST REQUIRED IMPORTED_TARGET gmpxx)
 formbench_add_test(milp_search_parts_test search_parts_test.cc LIBS formbench::milp
   PkgConfig::GMPXX_TEST)
+formbench_add_test(milp_bench_milp_cli_test bench_milp_cli_test.cc LIBS formbench::milp)
