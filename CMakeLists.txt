@@ -25,6 +25,10 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+# Position-independent code everywhere: the static module libraries are linked into the Python
+# extension (python/), a shared object.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+option(FORMBENCH_PYTHON "Build the Python package when Python 3 headers and pybind11 are found" ON)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(CGAL REQUIRED)
@@ -52,8 +56,14 @@ add_subdirectory(milp)
 add_subdirectory(baselines)
 add_subdirectory(policy)
 add_subdirectory(bench)
+include(cmake/install.cmake)
 
 if(FORMBENCH_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+
+# The Python package (python/); its pytest suites register with ctest when tests are on.
+if(FORMBENCH_PYTHON)
+  add_subdirectory(python)
 endif()

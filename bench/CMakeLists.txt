@@ -39,6 +39,7 @@ add_executable(formbench
   src/cmd_formation.cc
   src/cmd_policy.cc
   src/cmd_bench.cc
+  src/cmd_scenes.cc
 )
 target_include_directories(formbench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(formbench PRIVATE formbench::bench formbench::lib formbench::milp

@@ -17,6 +17,11 @@ packages=(
   libfmt-dev               # formatting
   libgtest-dev googletest  # tests
   python3-torch python3-numpy  # tools: PyTorch parity fixtures and policy export
+  python3-dev              # python: headers of the formbench Python package
+  pybind11-dev             # python: the C++ side of the bindings
+  python3-pybind11         # python: pybind11 for /usr/bin/python3
+  python3-pytest           # python: the package's test suites (in make test)
+  python3-venv python3-pip # python: offline install into a virtualenv (.ci/run)
 )
 
 missing=()

@@ -10,7 +10,11 @@
 
 namespace formbench {
 struct LoadResult;
-}
+namespace bench {
+class MethodRegistry;
+struct StudySettings;
+}  // namespace bench
+}  // namespace formbench
 
 namespace formbench::cli {
 
@@ -39,6 +43,11 @@ void add_scene_commands(CLI::App& app, Action* action);     // scene, load
 void add_milp_commands(CLI::App& app, Action* action);      // optimal
 void add_baseline_commands(CLI::App& app, Action* action);  // formation
 void add_policy_commands(CLI::App& app, Action* action);    // act, eval, tune
-void add_bench_commands(CLI::App& app, Action* action);  // table3, table4, render, compare, merge
+void add_bench_commands(CLI::App& app, Action* action);   // table3, table4, render, compare, merge
+void add_scenes_commands(CLI::App& app, Action* action);  // scenes (cmd_scenes.cc)
+// The `file:PATH` method family (formations made in another simulator, cmd_scenes.cc), and the
+// check of such files against a study's plan before it starts (InputError on a mismatch).
+void register_file_methods(bench::MethodRegistry& registry);
+void check_file_methods(const bench::StudySettings& settings);
 
 }  // namespace formbench::cli

@@ -92,6 +92,7 @@ MethodRegistry cli_registry() {
   };
   reg.register_family("policy", rollout_family("policy"));
   reg.register_family("scripted", rollout_family("scripted"));
+  register_file_methods(reg);  // file:PATH, formations from another simulator (cmd_scenes.cc)
   return reg;
 }
 
@@ -191,6 +192,7 @@ int run_study_command(bench::StudySettings settings, const StudyOpts& o) {
   settings.seed = o.seed;
   settings.shard = bench::parse_shard(o.shard);
   bench::validate(settings);
+  check_file_methods(settings);
   require(o.jobs >= 1, "--jobs must be at least 1");
   require(o.run_delay_ms >= 0, "--run-delay-ms must be >= 0");
 
@@ -430,7 +432,8 @@ void add_bench_commands(CLI::App& app, Action* action) {
       bench::StudySettings s;
       s.kind = bench::StudyKind::kTable3;
       const std::string& p = *policy;
-      const bool named = p == "start" || p.rfind("scripted:", 0) == 0 || p.rfind("policy:", 0) == 0;
+      const bool named = p == "start" || p.rfind("scripted:", 0) == 0 ||
+                         p.rfind("policy:", 0) == 0 || p.rfind("file:", 0) == 0;
       s.methods = {named ? p : "policy:" + p};
       s.envs.clear();
       for (const std::string& e : o->envs) s.envs.push_back(parse_env(e));
