@@ -5,7 +5,7 @@
         --env E3 --n 5 --num-envs 150 --steps 200 --repeats 5
 
 For each controller, the same num_envs scenes (generate_scene(env, n, seed + e)) are generated
-and rolled out for --steps steps without stopping at success, twice per repeat, alternating:
+and rolled out for --steps steps without stopping at success, once each per repeat, the order alternating:
   C++ loop : formbench.run_episodes(...) -- policy::run_episodes, the loop of `formbench eval`
              (observations, one batched controller call, physics, loads, rewards per step)
   VecEnv   : a Python loop  obs = env.reset(); for t: obs, ... = env.step(policy.act(obs, t))
@@ -67,9 +67,15 @@ def main():
         if policy.team_size not in (0, args.n):
             continue
         cpp, py = [], []
-        for _ in range(args.repeats):
-            t_cpp, pos_cpp = cpp_loop(args, policy, args.steps)
-            t_py, pos_py = vec_env_loop(args, policy, args.steps)
+        for k in range(args.repeats):
+            # Alternate which loop goes first, so neither profits from a warm cache or a quiet
+            # moment of a shared machine more often.
+            if k % 2 == 0:
+                t_cpp, pos_cpp = cpp_loop(args, policy, args.steps)
+                t_py, pos_py = vec_env_loop(args, policy, args.steps)
+            else:
+                t_py, pos_py = vec_env_loop(args, policy, args.steps)
+                t_cpp, pos_cpp = cpp_loop(args, policy, args.steps)
             cpp.append(t_cpp)
             py.append(t_py)
             ok = ok and np.array_equal(pos_cpp, pos_py)

@@ -102,6 +102,21 @@ py::dict episode_dict(const policy::EpisodeResult& e, bool trajectory) {
   return d;
 }
 
+// Checks of act()'s input and output (the messages of `formbench act`); the message is built only
+// on failure, since these loops run over every value of every step.
+void check_obs(const float* d, size_t total, size_t dim) {
+  for (size_t k = 0; k < total; ++k)
+    if (!std::isfinite(d[k]))
+      throw InputError("obs: row " + std::to_string(k / dim) + " holds a non-finite value");
+}
+
+void check_actions(const float* a, size_t rows) {
+  for (size_t r = 0; r < rows; ++r)
+    if (!std::isfinite(a[2 * r]) || !std::isfinite(a[2 * r + 1]))
+      throw InputError("obs: row " + std::to_string(r) +
+                       " drives the actor to a non-finite output (observation values too large)");
+}
+
 // `formbench act` (bench/src/cmd_policy.cc): rows evaluated independently by the actor.
 py::array_t<float> act_rows(
     const policy::LoadedPolicy& p, bool stochastic,
@@ -114,9 +129,7 @@ py::array_t<float> act_rows(
   const float* d = obs.data();
   float* a = actions.mutable_data();
   py::gil_scoped_release release;
-  for (size_t k = 0; k < static_cast<size_t>(rows) * dim; ++k)
-    require(std::isfinite(d[k]),
-            "obs: row " + std::to_string(k / dim) + " holds a non-finite value");
+  check_obs(d, static_cast<size_t>(rows) * dim, static_cast<size_t>(dim));
   if (stochastic) {
     std::vector<Rng> rngs;
     for (int r = 0; r < rows; ++r) rngs.push_back(Rng::stream(seed, static_cast<std::uint64_t>(r)));
@@ -126,10 +139,7 @@ py::array_t<float> act_rows(
   } else {
     p.actor.act(d, rows, p.meta.u_range, a);
   }
-  for (int r = 0; r < rows; ++r)
-    require(std::isfinite(a[2 * r]) && std::isfinite(a[2 * r + 1]),
-            "obs: row " + std::to_string(r) +
-                " drives the actor to a non-finite output (observation values too large)");
+  check_actions(a, static_cast<size_t>(rows));
   return actions;
 }
 
@@ -293,9 +303,7 @@ actions.)doc")
             float* a = actions.mutable_data();
             {
               py::gil_scoped_release release;
-              for (size_t k = 0; k < total; ++k)
-                require(std::isfinite(d[k]),
-                        "obs: row " + std::to_string(k / dim) + " holds a non-finite value");
+              check_obs(d, total, static_cast<size_t>(dim));
               if (p.reset_envs != envs || p.reset_n != n) {
                 std::vector<std::uint64_t> seeds;
                 for (int e = 0; e < envs; ++e) seeds.push_back(static_cast<std::uint64_t>(e));
@@ -304,12 +312,7 @@ actions.)doc")
               std::vector<int> slots(static_cast<size_t>(envs));
               for (int e = 0; e < envs; ++e) slots[static_cast<size_t>(e)] = e;
               p.controller->act(d, slots, n, step, a);
-              const size_t rows = static_cast<size_t>(envs) * static_cast<size_t>(n);
-              for (size_t r = 0; r < rows; ++r)
-                require(std::isfinite(a[2 * r]) && std::isfinite(a[2 * r + 1]),
-                        "obs: row " + std::to_string(r) +
-                            " drives the actor to a non-finite output (observation values too "
-                            "large)");
+              check_actions(a, static_cast<size_t>(envs) * static_cast<size_t>(n));
             }
             return actions;
           },

@@ -26,8 +26,8 @@ std::vector<Vec2> to_points(const py::handle& obj, const std::string& what) {
   const double* d = a.data();
   for (size_t i = 0; i < out.size(); ++i) {
     out[i] = {d[2 * i], d[2 * i + 1]};
-    require(std::isfinite(out[i].x) && std::isfinite(out[i].y),
-            what + "[" + std::to_string(i) + "]: non-finite coordinate");
+    if (!std::isfinite(out[i].x) || !std::isfinite(out[i].y))
+      throw InputError(what + "[" + std::to_string(i) + "]: non-finite coordinate");
   }
   return out;
 }
