@@ -56,6 +56,9 @@ from .studies import (  # noqa: F401
     write_formations,
 )
 
+InputError.__doc__ = ("Bad input (malformed file, invalid geometry, out-of-range option): a "
+                      "ValueError whose message is the CLI's one line after 'formbench: error:'.")
+
 __version__ = "0.1.0"
 
 __all__ = [

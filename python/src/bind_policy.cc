@@ -235,7 +235,8 @@ void bind_policy(py::module_& m) {
       "observation_layout_paper",
       []() { return from_json(policy::ObservationLayout::paper().to_json()); },
       "The paper's observation layout (3N + 27 values) as a dict.");
-  m.def("scripted_controllers", &policy::scripted_controller_names);
+  m.def("scripted_controllers", &policy::scripted_controller_names,
+        "Names accepted after 'scripted:' by Policy (e.g. load-feedback).");
 
   py::class_<PyPolicy>(m, "Policy", R"doc(
 A controller: an imported MAPPO actor (a formbench weights file, see tools/export_policy.py) or

@@ -240,14 +240,19 @@ euclidean=True adds the Euclidean polish (--euclidean). Releases the GIL.)doc");
       [](const Instance& inst, const py::object& targets, double tol) {
         return milp::euclidean_feasibility_problem(inst, to_points(targets, "targets"), tol);
       },
-      py::arg("instance"), py::arg("targets"), py::arg("tol") = 1e-9);
+      py::arg("instance"), py::arg("targets"), py::arg("tol") = 1e-9,
+      "'' when targets lie in the footprint, have the CoM as centroid and are Euclidean apart by "
+      "the spacing (within tol), else the first problem (the polish's independent check).");
 
-  m.def("baseline_methods", []() {
-    std::vector<std::string> names;
-    for (baselines::Method mm : baselines::all_methods())
-      names.push_back(baselines::method_name(mm));
-    return names;
-  });
+  m.def(
+      "baseline_methods",
+      []() {
+        std::vector<std::string> names;
+        for (baselines::Method mm : baselines::all_methods())
+          names.push_back(baselines::method_name(mm));
+        return names;
+      },
+      "The baseline names accepted by baseline_formation: random, dud_em, ccvt.");
   m.def(
       "baseline_formation",
       [](const std::string& method, const py::object& problem, const py::object& seed) {

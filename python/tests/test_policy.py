@@ -178,3 +178,30 @@ def test_step_releases_the_gil():
         t.join()
     for p in parallel:
         np.testing.assert_array_equal(p, serial[0])
+
+
+@pytest.mark.parametrize("physics", [{"diff_drive": "vmas<=1.4.1"}, {"broad_phase_skip": True},
+                                     {"substeps": 2, "drag": 0.3}])
+def test_vec_env_physics_options_match_the_cpp_loop(physics):
+    # The physics settings of SPEC §5, including the VMAS options (old DiffDrive, broad-phase
+    # skip), reach both loops alike.
+    assert set(physics) <= set(fb.physics_defaults())
+    n, num_envs, seed, steps = 3, 6, 11, 80
+    pol = fb.Policy("scripted:load-feedback")
+    scenes = [fb.generate_scene("E3", n, seed + e) for e in range(num_envs)]
+    ref = fb.run_episodes(scenes, pol, max_steps=steps, physics=physics)
+    default = fb.run_episodes(scenes, pol, max_steps=steps)
+    venv = fb.VecEnv(env="E3", n=n, num_envs=num_envs, seed=seed, max_steps=steps,
+                     auto_reset=False, physics=physics)
+    for k, v in physics.items():
+        assert venv.physics[k] == v
+    pol.reset([seed + e for e in range(num_envs)], n)
+    t = 0
+    while not (venv.terminated | venv.truncated).all():
+        venv.step(pol.act(venv.obs, t))
+        t += 1
+    for e, r in enumerate(ref):
+        np.testing.assert_array_equal(venv.info["final_positions"][e], r["final_positions"])
+        assert venv.info["final_return"][e] == r["return"]
+    if "broad_phase_skip" not in physics:  # the skip changes forces only near box corners
+        assert any(a["trajectory_hash"] != b["trajectory_hash"] for a, b in zip(ref, default))

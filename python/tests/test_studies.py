@@ -135,3 +135,30 @@ def test_table3_with_success_steps(cli, tmp_path):
                                     for r, e in zip(runs, episodes)], "bare.json")
     message = cli.error("table3", "--policy", f"file:{bare}", *common, "--out", tmp_path / "x")
     assert "table3 needs" in message
+
+
+def test_readme_worked_example(cli, tmp_path):
+    """The README's example script is python/examples/ring_formation.py, and its commands work
+    (at a smaller scale)."""
+    import subprocess
+    import sys
+    from conftest import ROOT
+    readme = open(os.path.join(ROOT, "README.md")).read()
+    section = readme[readme.index("## Results from any simulator"):]
+    block = section[section.index("```python\n") + len("```python\n"):]
+    block = block[:block.index("```")]
+    script = os.path.join(ROOT, "python", "examples", "ring_formation.py")
+    text = open(script).read()
+    body = text[text.index('"""', 3) + 4:]  # without the module docstring
+    assert block.strip() == body.strip()
+    scenes, ring, out = tmp_path / "s", tmp_path / "ring.json", tmp_path / "t"
+    cli.run("scenes", "--table4", "--n", "3,5", "--runs", 2, "--seed", 1, "--out", scenes)
+    env = dict(os.environ)
+    p = subprocess.run([sys.executable, script, str(scenes), str(ring)], capture_output=True,
+                       text=True, env=env, timeout=600)
+    assert p.returncode == 0, p.stderr
+    assert p.stdout.count("S_load") == 4
+    cli.run("table4", "--methods", f"random,file:{ring}", "--n", "3,5", "--runs", 2, "--seed", 1,
+            "--out", out)
+    table = open(out / "table.md").read()
+    assert "ring.json" in table or "file" in table
