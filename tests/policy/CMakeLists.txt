@@ -6,4 +6,5 @@ formbench_add_test(policy_tests
   world_test.cc
   observation_test.cc
   episode_test.cc
+  vmas_reference_test.cc
   LIBS formbench::policy)
