@@ -58,17 +58,20 @@ MethodRegistry cli_registry() {
     return [prefix](const std::string& argument) {
       const std::string spec = prefix == "scripted" ? "scripted:" + argument : argument;
       std::shared_ptr<const policy::Controller> proto = policy::make_controller(spec);
-      const policy::EpisodeSettings defaults;
+      // Each policy runs on its own physics (its weights file's), as `eval` does.
+      const policy::PhysicsSettings physics = policy::controller_physics(*proto);
       bench::Method m;
       m.name = prefix + ":" + argument;
       m.is_rollout = true;
       m.description = {{"module", "policy"},
                        {"controller", proto->name()},
-                       {"physics", policy::physics_to_json(defaults.physics)},
-                       {"observation_layout", proto->layout().to_json()},
-                       {"stop_at_success", defaults.stop_at_success}};
-      m.run = [proto](const bench::RunSpec& r, const Scene& scene) {
+                       {"physics", policy::physics_to_json(physics)},
+                       {"vmas_physics", policy::vmas_physics_note(physics)},
+                       {"observation_layout", proto->layout().to_json()}};
+      m.run = [proto, physics](const bench::RunSpec& r, const Scene& scene) {
         policy::EpisodeSettings settings;
+        settings.physics = physics;
+        settings.stop_at_success = r.stop_at_success;
         settings.max_steps = r.max_steps;
         settings.record_trajectory = r.run == 0;
         std::unique_ptr<policy::Controller> controller = proto->clone();
@@ -162,6 +165,9 @@ struct StudyOpts {
   std::string out;
   int run_delay_ms = 0;
   bool score = true;  // table3 scores only with --score (the MILP on star polygons is costly)
+  bool no_stop = false;
+  double object_scale = 1, com_shift_scale = 1;
+  bool random_object_pose = false;
   Format format = Format::kText;
 };
 
@@ -179,6 +185,9 @@ void add_study_options(CLI::App* cmd, StudyOpts* o) {
   cmd->add_option("--shard", o->shard, "Run only slice i/n (0 <= i < n) of the study")
       ->capture_default_str();
   cmd->add_option("--out", o->out, "Output directory")->capture_default_str();
+  cmd->add_flag("--no-stop", o->no_stop,
+                "Run rollouts to the step limit and score the last step's formation (success "
+                "there is the sustained-success rate); default: stop at the first success");
   cmd->add_option("--run-delay-ms", o->run_delay_ms,
                   "Testing aid: pause after each run (to interrupt a study midway)")
       ->group("");  // hidden
@@ -190,6 +199,10 @@ int run_study_command(bench::StudySettings settings, const StudyOpts& o) {
   settings.runs = o.runs;
   settings.seed = o.seed;
   settings.shard = bench::parse_shard(o.shard);
+  settings.stop_at_success = !o.no_stop;
+  settings.object_scale = o.object_scale;
+  settings.com_shift_scale = o.com_shift_scale;
+  settings.random_object_pose = o.random_object_pose;
   bench::validate(settings);
   require(o.jobs >= 1, "--jobs must be at least 1");
   require(o.run_delay_ms >= 0, "--run-delay-ms must be >= 0");
@@ -258,232 +271,254 @@ std::vector<Vec2> points_from_json(const json& a, const std::string& where) {
   return out;
 }
 
+void add_render_scene_command(CLI::App* render, Action* action) {
+  struct Opts {
+    std::string env = "E1", out;
+    int n = 5;
+    std::uint64_t seed = 1;
+  };
+  auto o = std::make_shared<Opts>();
+  CLI::App* cmd = render->add_subcommand("scene", "A scene E1..E5 or table4 (paper Fig. 4 style)");
+  cmd->add_option("--env", o->env, "E1..E5 or table4")->capture_default_str();
+  cmd->add_option("--n", o->n, "Number of robots")->capture_default_str();
+  cmd->add_option("--seed", o->seed, "Scene seed")->capture_default_str();
+  cmd->add_option("--out", o->out, "SVG file")->required();
+  on_run(cmd, action, [o]() {
+    require(o->n >= 1, "--n must be at least 1");
+    const Scene scene = generate_scene(parse_env(o->env), o->n, o->seed);
+    write_file_atomically(o->out, render_scene_svg(scene));
+    return 0;
+  });
+}
+
+void add_render_formation_command(CLI::App* render, Action* action) {
+  struct Opts {
+    std::string instance, targets, out, title;
+  };
+  auto o = std::make_shared<Opts>();
+  CLI::App* cmd = render->add_subcommand(
+      "formation", "Fig. 5: an instance's robots against target positions with L1 paths");
+  cmd->add_option("--instance", o->instance, "Instance JSON (footprint, com, robots)")->required();
+  cmd->add_option("--targets", o->targets,
+                  "JSON with \"targets\": [[x,y],...] (e.g. `formbench optimal --format json`)");
+  cmd->add_option("--title", o->title, "Figure title");
+  cmd->add_option("--out", o->out, "SVG file")->required();
+  on_run(cmd, action, [o]() {
+    const Instance inst = read_instance(o->instance);
+    std::vector<Vec2> targets;
+    if (!o->targets.empty()) {
+      const json j = read_json_file(o->targets);
+      require(j.is_object() && j.contains("targets"), o->targets + ": no \"targets\" array");
+      targets = points_from_json(j["targets"], o->targets);
+      require(targets.size() == inst.robots.size(),
+              o->targets + ": " + std::to_string(targets.size()) + " targets for " +
+                  std::to_string(inst.robots.size()) + " robots");
+    }
+    write_file_atomically(o->out, bench::render_formation_svg(inst.footprint, inst.com, inst.robots,
+                                                              targets, inst.spacing / 2, o->title));
+    return 0;
+  });
+}
+
+void add_render_trajectory_command(CLI::App* render, Action* action) {
+  struct Opts {
+    std::string instance, trajectory, out, title;
+  };
+  auto o = std::make_shared<Opts>();
+  CLI::App* cmd = render->add_subcommand("trajectory", "Robot trajectories over a scene");
+  cmd->add_option("--instance", o->instance, "Instance or scene JSON")->required();
+  cmd->add_option("--trajectory", o->trajectory,
+                  "JSON with \"trajectories\": one [[x,y],...] path per robot")
+      ->required();
+  cmd->add_option("--title", o->title, "Figure title");
+  cmd->add_option("--out", o->out, "SVG file")->required();
+  on_run(cmd, action, [o]() {
+    const Instance inst = read_instance(o->instance);
+    const json j = read_json_file(o->trajectory);
+    require(j.is_object() && j.contains("trajectories") && j["trajectories"].is_array(),
+            o->trajectory + ": no \"trajectories\" array");
+    std::vector<std::vector<Vec2>> paths;
+    for (const json& p : j["trajectories"]) paths.push_back(points_from_json(p, o->trajectory));
+    Scene scene;
+    scene.footprint = inst.footprint;
+    scene.com = inst.com;
+    scene.obstacles = inst.obstacles;
+    scene.agent_radius = inst.spacing / 2;
+    write_file_atomically(o->out, bench::render_trajectory_svg(scene, paths, o->title));
+    return 0;
+  });
+}
+
+void add_render_run_command(CLI::App* render, Action* action) {
+  struct Opts {
+    std::string study, out, kind = "formation";
+    std::size_t index = 0;
+  };
+  auto o = std::make_shared<Opts>();
+  CLI::App* cmd = render->add_subcommand("run", "A figure of one finished run of a study");
+  cmd->add_option("--study", o->study, "Study directory (--out of table3/table4)")->required();
+  cmd->add_option("--index", o->index, "Run index (runs.csv's index column)")->required();
+  cmd->add_option("--kind", o->kind, "formation (Fig. 5), trajectory or scene")
+      ->check(CLI::IsMember({"formation", "trajectory", "scene"}))
+      ->capture_default_str();
+  cmd->add_option("--out", o->out, "SVG file")->required();
+  on_run(cmd, action, [o]() {
+    const bench::StoredStudy s = bench::read_study_dir(o->study);
+    const bench::RunRecord* rec = nullptr;
+    for (const bench::RunRecord& r : s.records)
+      if (r.spec.index == o->index) rec = &r;
+    require(rec != nullptr, o->study + ": run " + std::to_string(o->index) +
+                                " is not a finished run of this study");
+    const Scene scene = generate_scene(rec->spec.env, rec->spec.n, rec->spec.scene_seed);
+    const std::string title =
+        fmt::format("{}, {}, N={}, run {}", bench::method_display_name(rec->spec.method),
+                    env_name(rec->spec.env), rec->spec.n, rec->spec.run);
+    std::string svg;
+    if (o->kind == "scene") {
+      svg = render_scene_svg(scene, {}, title);
+    } else if (o->kind == "trajectory") {
+      require(!rec->trajectory.empty(),
+              o->study + ": run " + std::to_string(o->index) +
+                  " has no stored trajectory (kept for run 0 of each cell of rollouts)");
+      svg = bench::render_trajectory_svg(scene, rec->trajectory, title);
+    } else {
+      svg = bench::render_formation_svg(scene.footprint, scene.com, rec->formation,
+                                        rec->score.optimal, scene.agent_radius,
+                                        title + ": L1 " + rec->score.status);
+    }
+    write_file_atomically(o->out, svg);
+    return 0;
+  });
+}
+
 void add_render_commands(CLI::App& app, Action* action) {
   CLI::App* render =
       app.add_subcommand("render", "Figures as SVG: scene, formation, trajectory, run");
   render->require_subcommand(1);
-  {
-    struct Opts {
-      std::string env = "E1", out;
-      int n = 5;
-      std::uint64_t seed = 1;
-    };
-    auto o = std::make_shared<Opts>();
-    CLI::App* cmd =
-        render->add_subcommand("scene", "A scene E1..E5 or table4 (paper Fig. 4 style)");
-    cmd->add_option("--env", o->env, "E1..E5 or table4")->capture_default_str();
-    cmd->add_option("--n", o->n, "Number of robots")->capture_default_str();
-    cmd->add_option("--seed", o->seed, "Scene seed")->capture_default_str();
-    cmd->add_option("--out", o->out, "SVG file")->required();
-    on_run(cmd, action, [o]() {
-      require(o->n >= 1, "--n must be at least 1");
-      const Scene scene = generate_scene(parse_env(o->env), o->n, o->seed);
-      write_file_atomically(o->out, render_scene_svg(scene));
-      return 0;
-    });
-  }
-  {
-    struct Opts {
-      std::string instance, targets, out, title;
-    };
-    auto o = std::make_shared<Opts>();
-    CLI::App* cmd = render->add_subcommand(
-        "formation", "Fig. 5: an instance's robots against target positions with L1 paths");
-    cmd->add_option("--instance", o->instance, "Instance JSON (footprint, com, robots)")
-        ->required();
-    cmd->add_option("--targets", o->targets,
-                    "JSON with \"targets\": [[x,y],...] (e.g. `formbench optimal --format json`)");
-    cmd->add_option("--title", o->title, "Figure title");
-    cmd->add_option("--out", o->out, "SVG file")->required();
-    on_run(cmd, action, [o]() {
-      const Instance inst = read_instance(o->instance);
-      std::vector<Vec2> targets;
-      if (!o->targets.empty()) {
-        const json j = read_json_file(o->targets);
-        require(j.is_object() && j.contains("targets"), o->targets + ": no \"targets\" array");
-        targets = points_from_json(j["targets"], o->targets);
-        require(targets.size() == inst.robots.size(),
-                o->targets + ": " + std::to_string(targets.size()) + " targets for " +
-                    std::to_string(inst.robots.size()) + " robots");
-      }
-      write_file_atomically(
-          o->out, bench::render_formation_svg(inst.footprint, inst.com, inst.robots, targets,
-                                              inst.spacing / 2, o->title));
-      return 0;
-    });
-  }
-  {
-    struct Opts {
-      std::string instance, trajectory, out, title;
-    };
-    auto o = std::make_shared<Opts>();
-    CLI::App* cmd = render->add_subcommand("trajectory", "Robot trajectories over a scene");
-    cmd->add_option("--instance", o->instance, "Instance or scene JSON")->required();
-    cmd->add_option("--trajectory", o->trajectory,
-                    "JSON with \"trajectories\": one [[x,y],...] path per robot")
-        ->required();
-    cmd->add_option("--title", o->title, "Figure title");
-    cmd->add_option("--out", o->out, "SVG file")->required();
-    on_run(cmd, action, [o]() {
-      const Instance inst = read_instance(o->instance);
-      const json j = read_json_file(o->trajectory);
-      require(j.is_object() && j.contains("trajectories") && j["trajectories"].is_array(),
-              o->trajectory + ": no \"trajectories\" array");
-      std::vector<std::vector<Vec2>> paths;
-      for (const json& p : j["trajectories"]) paths.push_back(points_from_json(p, o->trajectory));
-      Scene scene;
-      scene.footprint = inst.footprint;
-      scene.com = inst.com;
-      scene.obstacles = inst.obstacles;
-      scene.agent_radius = inst.spacing / 2;
-      write_file_atomically(o->out, bench::render_trajectory_svg(scene, paths, o->title));
-      return 0;
-    });
-  }
-  {
-    struct Opts {
-      std::string study, out, kind = "formation";
-      std::size_t index = 0;
-    };
-    auto o = std::make_shared<Opts>();
-    CLI::App* cmd = render->add_subcommand("run", "A figure of one finished run of a study");
-    cmd->add_option("--study", o->study, "Study directory (--out of table3/table4)")->required();
-    cmd->add_option("--index", o->index, "Run index (runs.csv's index column)")->required();
-    cmd->add_option("--kind", o->kind, "formation (Fig. 5), trajectory or scene")
-        ->check(CLI::IsMember({"formation", "trajectory", "scene"}))
-        ->capture_default_str();
-    cmd->add_option("--out", o->out, "SVG file")->required();
-    on_run(cmd, action, [o]() {
-      const bench::StoredStudy s = bench::read_study_dir(o->study);
-      const bench::RunRecord* rec = nullptr;
-      for (const bench::RunRecord& r : s.records)
-        if (r.spec.index == o->index) rec = &r;
-      require(rec != nullptr, o->study + ": run " + std::to_string(o->index) +
-                                  " is not a finished run of this study");
-      const Scene scene = generate_scene(rec->spec.env, rec->spec.n, rec->spec.scene_seed);
-      const std::string title =
-          fmt::format("{}, {}, N={}, run {}", bench::method_display_name(rec->spec.method),
-                      env_name(rec->spec.env), rec->spec.n, rec->spec.run);
-      std::string svg;
-      if (o->kind == "scene") {
-        svg = render_scene_svg(scene, {}, title);
-      } else if (o->kind == "trajectory") {
-        require(!rec->trajectory.empty(),
-                o->study + ": run " + std::to_string(o->index) +
-                    " has no stored trajectory (kept for run 0 of each cell of rollouts)");
-        svg = bench::render_trajectory_svg(scene, rec->trajectory, title);
-      } else {
-        svg = bench::render_formation_svg(scene.footprint, scene.com, rec->formation,
-                                          rec->score.optimal, scene.agent_radius,
-                                          title + ": L1 " + rec->score.status);
-      }
-      write_file_atomically(o->out, svg);
-      return 0;
-    });
-  }
+  add_render_scene_command(render, action);
+  add_render_formation_command(render, action);
+  add_render_trajectory_command(render, action);
+  add_render_run_command(render, action);
+}
+
+void add_table4_command(CLI::App& app, Action* action) {
+  auto o = std::make_shared<StudyOpts>();
+  o->methods = {"random", "dud_em", "ccvt"};
+  o->out = "formbench-table4";
+  CLI::App* cmd = app.add_subcommand(
+      "table4", "Paper's Table IV: L1 cost, success and S_load per method and N");
+  cmd->add_option("--methods", o->methods,
+                  "Methods, comma-separated: random, dud_em, ccvt, policy:FILE, scripted:NAME, "
+                  "start (reference: the unchanged start positions)")
+      ->delimiter(',')
+      ->capture_default_str();
+  cmd->add_option("--object-scale", o->object_scale,
+                  "Protocol: the object size P_s times this (paper: 1; 0.4, 0.8 for N >= 15)")
+      ->capture_default_str();
+  cmd->add_option("--com-shift-scale", o->com_shift_scale,
+                  "Protocol: the CoM-shift sigma (0.1 P_s / 2) times this")
+      ->capture_default_str();
+  cmd->add_flag("--random-object-pose", o->random_object_pose,
+                "Protocol: the object at a random rotation and translation (within 0.45, in the "
+                "arena); default: centred, axis-aligned");
+  add_study_options(cmd, o.get());
+  on_run(cmd, action, [o]() {
+    bench::StudySettings s;
+    s.kind = bench::StudyKind::kTable4;
+    s.methods = o->methods;
+    s.envs = {Env::kTable4};
+    return run_study_command(s, *o);
+  });
+}
+
+void add_table3_command(CLI::App& app, Action* action) {
+  auto o = std::make_shared<StudyOpts>();
+  o->runs = 150;
+  o->envs = {"E1", "E2", "E3", "E4", "E5"};
+  o->out = "formbench-table3";
+  auto policy = std::make_shared<std::string>();
+  CLI::App* cmd = app.add_subcommand(
+      "table3", "Paper's Table III: SR and MES of a controller per environment and N");
+  cmd->add_option("--policy", *policy,
+                  "Controller: a weights FILE, scripted:NAME, or start (reference: robots that "
+                  "never move)")
+      ->required();
+  cmd->add_option("--envs", o->envs, "Environments, comma-separated")
+      ->delimiter(',')
+      ->capture_default_str();
+  cmd->add_option("--max-steps", o->max_steps, "Steps per rollout")->capture_default_str();
+  o->score = false;
+  cmd->add_flag("--score", o->score,
+                "Also score the final formations by their L1 cost to the closest optimal one");
+  add_study_options(cmd, o.get());
+  on_run(cmd, action, [o, policy]() {
+    bench::StudySettings s;
+    s.kind = bench::StudyKind::kTable3;
+    const std::string& p = *policy;
+    const bool named = p == "start" || p.rfind("scripted:", 0) == 0 || p.rfind("policy:", 0) == 0;
+    s.methods = {named ? p : "policy:" + p};
+    s.envs.clear();
+    for (const std::string& e : o->envs) s.envs.push_back(parse_env(e));
+    s.max_steps = o->max_steps;
+    return run_study_command(s, *o);
+  });
+}
+
+void add_merge_command(CLI::App& app, Action* action) {
+  struct Opts {
+    std::string out;
+    std::vector<std::string> shards;
+  };
+  auto o = std::make_shared<Opts>();
+  CLI::App* cmd = app.add_subcommand(
+      "merge", "Combine the shard directories of one study into the files of a single run");
+  cmd->add_option("--out", o->out, "Output directory (new)")->required();
+  cmd->add_option("shards", o->shards, "Shard directories (--out of each --shard i/n run)")
+      ->required();
+  on_run(cmd, action, [o]() {
+    bench::merge_shards(o->out, o->shards);
+    std::cerr << "formbench merge: " << o->shards.size() << " shards -> " << o->out << "/"
+              << std::endl;
+    return 0;
+  });
+}
+
+void add_compare_command(CLI::App& app, Action* action) {
+  struct Opts {
+    std::string baseline, current, tolerances;
+    bool verbose = false;
+    Format format = Format::kText;
+  };
+  auto o = std::make_shared<Opts>();
+  CLI::App* cmd = app.add_subcommand(
+      "compare", "Check a summary.json against a baseline (exit 0 ok, 1 regression, 2 bad file)");
+  cmd->add_option("--baseline", o->baseline, "Baseline summary.json")->required();
+  cmd->add_option("--current", o->current, "Current summary.json")->required();
+  cmd->add_option("--tolerances", o->tolerances, "Tolerance file (see bench/README.md)");
+  cmd->add_flag("--verbose", o->verbose, "List passing metrics too");
+  add_format_option(cmd, &o->format);
+  on_run(cmd, action, [o]() {
+    bench::Tolerances tol;
+    if (!o->tolerances.empty())
+      tol = bench::parse_tolerances(read_json_file(o->tolerances), o->tolerances);
+    const json base = read_json_file(o->baseline);
+    const json cur = read_json_file(o->current);
+    const bench::Comparison c = bench::compare_summaries(base, o->baseline, cur, o->current, tol);
+    if (o->format == Format::kJson)
+      print_json(bench::comparison_json(c));
+    else
+      std::cout << bench::format_comparison(c, o->verbose);
+    return c.regression() ? 1 : 0;
+  });
 }
 
 }  // namespace
 
 void add_bench_commands(CLI::App& app, Action* action) {
-  {
-    auto o = std::make_shared<StudyOpts>();
-    o->methods = {"random", "dud_em", "ccvt"};
-    o->out = "formbench-table4";
-    CLI::App* cmd = app.add_subcommand(
-        "table4", "Paper's Table IV: L1 cost, success and S_load per method and N");
-    cmd->add_option("--methods", o->methods,
-                    "Methods, comma-separated: random, dud_em, ccvt, policy:FILE, scripted:NAME, "
-                    "start (reference: the unchanged start positions)")
-        ->delimiter(',')
-        ->capture_default_str();
-    add_study_options(cmd, o.get());
-    on_run(cmd, action, [o]() {
-      bench::StudySettings s;
-      s.kind = bench::StudyKind::kTable4;
-      s.methods = o->methods;
-      s.envs = {Env::kTable4};
-      return run_study_command(s, *o);
-    });
-  }
-  {
-    auto o = std::make_shared<StudyOpts>();
-    o->runs = 150;
-    o->envs = {"E1", "E2", "E3", "E4", "E5"};
-    o->out = "formbench-table3";
-    auto policy = std::make_shared<std::string>();
-    CLI::App* cmd = app.add_subcommand(
-        "table3", "Paper's Table III: SR and MES of a controller per environment and N");
-    cmd->add_option("--policy", *policy,
-                    "Controller: a weights FILE, scripted:NAME, or start (reference: robots that "
-                    "never move)")
-        ->required();
-    cmd->add_option("--envs", o->envs, "Environments, comma-separated")
-        ->delimiter(',')
-        ->capture_default_str();
-    cmd->add_option("--max-steps", o->max_steps, "Steps per rollout")->capture_default_str();
-    o->score = false;
-    cmd->add_flag("--score", o->score,
-                  "Also score the final formations by their L1 cost to the closest optimal one");
-    add_study_options(cmd, o.get());
-    on_run(cmd, action, [o, policy]() {
-      bench::StudySettings s;
-      s.kind = bench::StudyKind::kTable3;
-      const std::string& p = *policy;
-      const bool named = p == "start" || p.rfind("scripted:", 0) == 0 || p.rfind("policy:", 0) == 0;
-      s.methods = {named ? p : "policy:" + p};
-      s.envs.clear();
-      for (const std::string& e : o->envs) s.envs.push_back(parse_env(e));
-      s.max_steps = o->max_steps;
-      return run_study_command(s, *o);
-    });
-  }
-  {
-    struct Opts {
-      std::string out;
-      std::vector<std::string> shards;
-    };
-    auto o = std::make_shared<Opts>();
-    CLI::App* cmd = app.add_subcommand(
-        "merge", "Combine the shard directories of one study into the files of a single run");
-    cmd->add_option("--out", o->out, "Output directory (new)")->required();
-    cmd->add_option("shards", o->shards, "Shard directories (--out of each --shard i/n run)")
-        ->required();
-    on_run(cmd, action, [o]() {
-      bench::merge_shards(o->out, o->shards);
-      std::cerr << "formbench merge: " << o->shards.size() << " shards -> " << o->out << "/"
-                << std::endl;
-      return 0;
-    });
-  }
-  {
-    struct Opts {
-      std::string baseline, current, tolerances;
-      bool verbose = false;
-      Format format = Format::kText;
-    };
-    auto o = std::make_shared<Opts>();
-    CLI::App* cmd = app.add_subcommand(
-        "compare", "Check a summary.json against a baseline (exit 0 ok, 1 regression, 2 bad file)");
-    cmd->add_option("--baseline", o->baseline, "Baseline summary.json")->required();
-    cmd->add_option("--current", o->current, "Current summary.json")->required();
-    cmd->add_option("--tolerances", o->tolerances, "Tolerance file (see bench/README.md)");
-    cmd->add_flag("--verbose", o->verbose, "List passing metrics too");
-    add_format_option(cmd, &o->format);
-    on_run(cmd, action, [o]() {
-      bench::Tolerances tol;
-      if (!o->tolerances.empty())
-        tol = bench::parse_tolerances(read_json_file(o->tolerances), o->tolerances);
-      const json base = read_json_file(o->baseline);
-      const json cur = read_json_file(o->current);
-      const bench::Comparison c = bench::compare_summaries(base, o->baseline, cur, o->current, tol);
-      if (o->format == Format::kJson)
-        print_json(bench::comparison_json(c));
-      else
-        std::cout << bench::format_comparison(c, o->verbose);
-      return c.regression() ? 1 : 0;
-    });
-  }
+  add_table4_command(app, action);
+  add_table3_command(app, action);
+  add_merge_command(app, action);
+  add_compare_command(app, action);
   add_render_commands(app, action);
 }
 

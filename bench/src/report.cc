@@ -164,8 +164,14 @@ bool is_best(const MetricRow& row, const CellSummary& c, double best) {
 }
 
 std::string study_caption(const StudySettings& s) {
-  return fmt::format("formbench {}: {} runs per cell, seed {}", study_kind_name(s.kind), s.runs,
-                     s.seed);
+  std::string c = fmt::format("formbench {}: {} runs per cell, seed {}", study_kind_name(s.kind),
+                              s.runs, s.seed);
+  // Protocol knobs away from their defaults are part of what a table means.
+  if (!s.stop_at_success) c += ", no stop at success";
+  if (s.object_scale != 1) c += fmt::format(", object scale {}", s.object_scale);
+  if (s.com_shift_scale != 1) c += fmt::format(", CoM-shift scale {}", s.com_shift_scale);
+  if (s.random_object_pose) c += ", random object pose";
+  return c;
 }
 
 bool any_partially_scored(const std::vector<CellSummary>& cells) {
@@ -272,6 +278,23 @@ std::string table3_md(const StudySettings& s, const std::vector<CellSummary>& ce
         out += c ? " " + sr_text(*c, false) + " | " + mes_text(*c, false) + " |" : " – | – |";
       }
       out += "\n";
+    }
+    if (!s.stop_at_success) {
+      // Without the stop, SR counts runs that succeeded at some step; the sustained rate those
+      // whose last step still succeeds (the paper's "remains below 0.15" admits both readings).
+      out += "\nSustained success (the formation at the last step succeeds):\n\n| Environment |";
+      for (int n : s.ns) out += fmt::format(" N = {} |", n);
+      out += "\n|---|";
+      for (std::size_t k = 0; k < s.ns.size(); ++k) out += "---|";
+      out += "\n";
+      for (Env e : s.envs) {
+        out += "| " + env_name(e) + " |";
+        for (int n : s.ns) {
+          const CellSummary* c = find_cell(cells, m, e, n);
+          out += " " + (c ? percent(c->success_rate, false) : std::string("–")) + " |";
+        }
+        out += "\n";
+      }
     }
     bool scored = false;
     for (const CellSummary& c : cells) scored = scored || (c.method == m && c.l1.count > 0);
@@ -512,6 +535,7 @@ json summary_json(const json& study, const StudySettings& settings,
               {"inside_rate", c.inside_rate}};
     if (c.rollout) {
       m["sr"] = c.sr;
+      m["sustained_sr"] = c.success_rate;  // success at the final step
       m["mes"] = nan_null(c.mes.mean);
       m["mes_std"] = nan_null(c.mes.std);
     }
@@ -544,6 +568,7 @@ json summary_json(const json& study, const StudySettings& settings,
           {"scene", scene_constants()},
           {"agent_radius", radius},
           {"physics", physics},
+          {"protocol", protocol_to_json(settings)},
           {"statistics",
            "mean and population std (divisor n) over the runs of a cell; L1 over the "
            "runs with solver_status optimal; MES over the runs that reached success"},
@@ -567,7 +592,8 @@ void write_outputs(const std::string& dir, const json& study, const StudySetting
   std::map<std::pair<int, int>, bool> scene_done;
   for (const RunRecord& r : records) {
     if (r.spec.run != 0) continue;
-    const Scene scene = generate_scene(r.spec.env, r.spec.n, r.spec.scene_seed);
+    const Scene scene =
+        generate_scene(r.spec.env, r.spec.n, r.spec.scene_seed, scene_settings(settings));
     const std::string cell =
         fmt::format("{}_{}_N{}", file_safe(r.spec.method), env_name(r.spec.env), r.spec.n);
     std::string title = fmt::format("{}, {}, N={}, run 0: ", method_display_name(r.spec.method),

@@ -121,6 +121,13 @@ void validate(const StudySettings& s) {
   require(ns.size() == s.ns.size(), "a team size N is listed twice");
   std::set<Env> envs(s.envs.begin(), s.envs.end());
   require(envs.size() == s.envs.size(), "an environment is listed twice");
+  require(std::isfinite(s.object_scale) && s.object_scale > 0 && s.object_scale <= 10,
+          "--object-scale must be in (0, 10]");
+  require(std::isfinite(s.com_shift_scale) && s.com_shift_scale >= 0 && s.com_shift_scale <= 100,
+          "--com-shift-scale must be in [0, 100]");
+  if (s.kind == StudyKind::kTable3)
+    require(s.object_scale == 1 && s.com_shift_scale == 1 && !s.random_object_pose,
+            "the object scale, CoM-shift scale and random pose are Table IV knobs");
   for (Env e : s.envs) {
     if (s.kind == StudyKind::kTable4)
       require(e == Env::kTable4, "table4 runs on the table4 environment only");
@@ -129,7 +136,10 @@ void validate(const StudySettings& s) {
   }
 }
 
-json settings_to_json(const StudySettings& s) {
+namespace {
+
+// The settings every study records.
+json settings_core_json(const StudySettings& s) {
   json envs = json::array();
   for (Env e : s.envs) envs.push_back(env_name(e));
   return {{"kind", study_kind_name(s.kind)},
@@ -140,6 +150,32 @@ json settings_to_json(const StudySettings& s) {
           {"seed", s.seed},
           {"max_steps", s.max_steps},
           {"shard", std::to_string(s.shard.index) + "/" + std::to_string(s.shard.count)}};
+}
+
+}  // namespace
+
+json settings_to_json(const StudySettings& s) {
+  json j = settings_core_json(s);
+  const StudySettings d;
+  const json p = protocol_to_json(s), pd = protocol_to_json(d);
+  for (auto it = p.begin(); it != p.end(); ++it)
+    if (it.value() != pd[it.key()]) j[it.key()] = it.value();
+  return j;
+}
+
+json protocol_to_json(const StudySettings& s) {
+  return {{"stop_at_success", s.stop_at_success},
+          {"object_scale", s.object_scale},
+          {"com_shift_scale", s.com_shift_scale},
+          {"random_object_pose", s.random_object_pose}};
+}
+
+SceneSettings scene_settings(const StudySettings& s) {
+  SceneSettings sc;
+  sc.rectangles.size *= s.object_scale;
+  sc.com_sigma_factor *= s.com_shift_scale;
+  sc.random_object_pose = s.random_object_pose;
+  return sc;
 }
 
 StudySettings settings_from_json(const json& j, const std::string& source) {
@@ -156,6 +192,10 @@ StudySettings settings_from_json(const json& j, const std::string& source) {
     s.seed = j.at("seed").get<std::uint64_t>();
     s.max_steps = j.at("max_steps").get<int>();
     s.shard = parse_shard(j.at("shard").get<std::string>());
+    s.stop_at_success = j.value("stop_at_success", true);
+    s.object_scale = j.value("object_scale", 1.0);
+    s.com_shift_scale = j.value("com_shift_scale", 1.0);
+    s.random_object_pose = j.value("random_object_pose", false);
     validate(s);
   } catch (const InputError& e) {
     throw InputError(source + ": " + e.what());
@@ -177,6 +217,7 @@ std::uint64_t derive_method_seed(std::uint64_t scene_seed, const std::string& me
 
 std::vector<RunSpec> plan_study(const StudySettings& s) {
   std::vector<RunSpec> plan;
+  const SceneSettings scene = scene_settings(s);
   for (Env env : s.envs)
     for (int n : s.ns)
       for (const std::string& m : s.methods)
@@ -190,6 +231,8 @@ std::vector<RunSpec> plan_study(const StudySettings& s) {
           spec.scene_seed = derive_scene_seed(s.seed, env, n, r);
           spec.method_seed = derive_method_seed(spec.scene_seed, m);
           spec.max_steps = s.max_steps;
+          spec.stop_at_success = s.stop_at_success;
+          spec.scene = scene;
           plan.push_back(spec);
         }
   return plan;
@@ -310,7 +353,7 @@ RunRecord run_one(const RunSpec& spec, const Method& method, const Scorer& score
   using Clock = std::chrono::steady_clock;
   RunRecord r;
   r.spec = spec;
-  const Scene scene = generate_scene(spec.env, spec.n, spec.scene_seed);
+  const Scene scene = generate_scene(spec.env, spec.n, spec.scene_seed, spec.scene);
   const auto t0 = Clock::now();
   MethodOutcome out = method.run(spec, scene);
   const auto t1 = Clock::now();

@@ -57,6 +57,34 @@ Obstacle draw_obstacle(Env env, Rng& rng, const SceneSettings& s, Vec2 c) {
 
 }  // namespace
 
+namespace {
+
+// The footprint rotated about the origin by a uniform angle, then translated uniformly within
+// object_center_range per axis, narrowed to keep its bounding box in the arena (no translation
+// on an axis where the object is wider than that allows).
+Footprint random_pose(const Footprint& f, Rng& rng, const SceneSettings& s) {
+  const double angle = rng.uniform(-M_PI, M_PI);
+  const auto turn = [angle](Ring ring) {
+    for (Vec2& p : ring) p = rotate(p, angle);
+    return ring;
+  };
+  std::vector<Ring> holes;
+  for (const Ring& h : f.holes()) holes.push_back(turn(h));
+  const Footprint turned(turn(f.outer()), std::move(holes));
+  const Box b = turned.bounding_box();
+  const double r = s.object_center_range, half = s.arena_half_size;
+  const auto offset = [&](double lo_edge, double hi_edge) {
+    const double lo = std::max(-r, -half - lo_edge), hi = std::min(r, half - hi_edge);
+    const double u = rng.uniform(0, 1);          // drawn on every axis, so the stream never depends
+    return lo <= hi ? lo + u * (hi - lo) : 0.0;  // on the geometry
+  };
+  const double dx = offset(b.min.x, b.max.x);
+  const double dy = offset(b.min.y, b.max.y);
+  return turned.translated({dx, dy});
+}
+
+}  // namespace
+
 Scene generate_scene(Env env, int n, std::uint64_t seed, const SceneSettings& s) {
   require(n >= 1, "scene needs at least one robot");
   require(n <= 200, "scene supports at most 200 robots");
@@ -82,6 +110,7 @@ Scene generate_scene(Env env, int n, std::uint64_t seed, const SceneSettings& s)
       }
     }
     require(ok, "could not draw a valid rectangle union");
+    if (s.random_object_pose) sc.footprint = random_pose(sc.footprint, rng, s);
   } else {
     sc.object_size = s.star.size;
     const double r = s.object_center_range;

@@ -252,4 +252,9 @@ std::unique_ptr<Controller> make_controller(const std::string& spec, bool stocha
   return std::make_unique<ActorController>(policy, "policy:" + spec, stochastic);
 }
 
+PhysicsSettings controller_physics(const Controller& c) {
+  if (const auto* a = dynamic_cast<const ActorController*>(&c)) return a->policy().meta.physics;
+  return PhysicsSettings{};
+}
+
 }  // namespace formbench::policy

@@ -3,4 +3,4 @@
 formbench_add_test(bench_study_test study_test.cc LIBS formbench::bench)
 formbench_add_test(bench_report_test report_test.cc LIBS formbench::bench)
 formbench_add_test(bench_compare_test compare_test.cc LIBS formbench::bench)
-formbench_add_test(bench_cli_test cli_test.cc LIBS formbench::bench)
+formbench_add_test(bench_cli_test cli_test.cc LIBS formbench::bench formbench::policy)

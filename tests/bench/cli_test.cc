@@ -8,12 +8,15 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <filesystem>
 #include <thread>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "formbench/policy/policy_file.h"
+#include "formbench/policy/safetensors.h"
 #include "tests/bench/test_helpers.h"
 
 namespace {
@@ -314,3 +317,105 @@ TEST(BenchCli, RenderWritesSvgFigures) {
 }
 
 }  // namespace
+
+namespace harness_protocol {
+
+json summary_of(const std::string& dir) { return json::parse(read_file(dir + "/summary.json")); }
+json run_record(const std::string& dir, int index) {
+  char name[32];
+  std::snprintf(name, sizeof name, "/runs/%08d.json", index);
+  return json::parse(read_file(dir + name));
+}
+
+// table3/table4 ran every policy on the default physics whatever its weights file said (eval
+// honoured it): a file with dt 0.05 and drag 0.5 gave runs identical to the defaults, and
+// summary.json recorded dt 0.1. Now each method runs, and is recorded, on its own physics.
+TEST(BenchCli, Table3AndTable4RunEachPolicyOnItsOwnPhysics) {
+  using namespace formbench::policy;
+  const std::string d = fresh_test_dir();
+  const std::string orig =
+      std::string(FORMBENCH_SOURCE_DIR) + "/tests/policy/fixtures/actor_2x16_tanh_n3.safetensors";
+  LoadedPolicy p = load_policy(orig);
+  p.meta.physics.dt = 0.05;
+  p.meta.physics.drag = 0.5;
+  const std::string slow = d + "/slow.safetensors";
+  write(slow, serialize_safetensors(policy_to_safetensors(p.actor, p.meta)));
+  const std::string args = " --envs E1 --n 3 --runs 2 --max-steps 30 --seed 3";
+  ASSERT_EQ(formbench("table3 --policy " + orig + args + " --out " + d + "/a", d), 0);
+  ASSERT_EQ(formbench("table3 --policy " + slow + args + " --out " + d + "/b", d), 0);
+  const json a = summary_of(d + "/a"), b = summary_of(d + "/b");
+  EXPECT_EQ(a["physics"]["policy:" + orig]["dt"], 0.1);
+  EXPECT_EQ(b["physics"]["policy:" + slow]["dt"], 0.05);
+  EXPECT_EQ(b["physics"]["policy:" + slow]["drag"], 0.5);
+  EXPECT_EQ(b["methods"]["policy:" + slow]["description"]["physics"]["dt"], 0.05);
+  EXPECT_NE(run_record(d + "/a", 0)["formation"], run_record(d + "/b", 0)["formation"]);
+  // Table IV likewise; the scripted controller records the defaults beside it.
+  ASSERT_EQ(formbench("table4 --methods policy:" + slow +
+                          ",scripted:load-feedback --n 3 --runs 1 --seed 3 --out " + d + "/t4",
+                      d),
+            0);
+  const json t4 = summary_of(d + "/t4");
+  EXPECT_EQ(t4["physics"]["policy:" + slow]["dt"], 0.05);
+  EXPECT_EQ(t4["physics"]["scripted:load-feedback"]["dt"], 0.1);
+  EXPECT_EQ(t4["physics"]["scripted:load-feedback"]["line_min_dist"], 4 / 6e2);
+}
+
+// --no-stop runs every rollout to the step limit and scores the last step; SR (success at some
+// step) is unchanged, the sustained rate (success at the last step) is reported beside it.
+TEST(BenchCli, NoStopRunsToTheLimitAndReportsTheSustainedRate) {
+  const std::string d = fresh_test_dir();
+  const std::string args =
+      " --policy scripted:load-feedback --envs E1,E2 --n 3 --runs 4 --max-steps 120 --seed 2";
+  ASSERT_EQ(formbench("table3" + args + " --out " + d + "/stop", d), 0);
+  ASSERT_EQ(formbench("table3" + args + " --no-stop --out " + d + "/all", d), 0);
+  const json stop = summary_of(d + "/stop"), all = summary_of(d + "/all");
+  EXPECT_FALSE(stop["settings"].contains("stop_at_success"));  // defaults keep old settings
+  EXPECT_EQ(stop["protocol"]["stop_at_success"], true);
+  EXPECT_EQ(all["settings"]["stop_at_success"], false);
+  EXPECT_EQ(all["protocol"]["stop_at_success"], false);
+  ASSERT_EQ(stop["metrics"].size(), all["metrics"].size());
+  double reached = 0;
+  for (std::size_t k = 0; k < all["metrics"].size(); ++k) {
+    const json &s = stop["metrics"][k], &a = all["metrics"][k];
+    EXPECT_EQ(s["sr"], a["sr"]);
+    EXPECT_EQ(s["mes"], a["mes"]);
+    EXPECT_EQ(s["sustained_sr"], s["sr"]);  // stopped at success: the scored step succeeds
+    EXPECT_LE(a["sustained_sr"].get<double>(), a["sr"].get<double>());
+    reached += a["sr"].get<double>();
+  }
+  EXPECT_GT(reached, 0);
+  for (int i = 0; i < 8; ++i) EXPECT_EQ(run_record(d + "/all", i)["steps"], 120) << i;
+  EXPECT_NE(read_file(d + "/all/table.md").find("Sustained success"), std::string::npos);
+  EXPECT_NE(read_file(d + "/all/table.md").find("no stop at success"), std::string::npos);
+  // Resuming with the other protocol is refused.
+  EXPECT_EQ(formbench("table3" + args + " --resume --out " + d + "/stop --no-stop", d), 2);
+}
+
+// Table IV's protocol knobs: recorded in summary.json (settings keep their old form at the
+// defaults), and they change the scenes; out-of-range values are refused without output.
+TEST(BenchCli, Table4ProtocolKnobsAreRecordedAndChangeTheScenes) {
+  const std::string d = fresh_test_dir();
+  const std::string args = "table4 --methods start --n 3,15 --runs 3 --seed 4";
+  ASSERT_EQ(formbench(args + " --out " + d + "/base", d), 0);
+  ASSERT_EQ(formbench(args + " --object-scale 2 --com-shift-scale 0.5 --out " + d + "/big", d), 0);
+  ASSERT_EQ(formbench(args + " --random-object-pose --out " + d + "/pose", d), 0);
+  const json base = summary_of(d + "/base"), big = summary_of(d + "/big"),
+             pose = summary_of(d + "/pose");
+  EXPECT_EQ(base["protocol"], json({{"stop_at_success", true},
+                                    {"object_scale", 1.0},
+                                    {"com_shift_scale", 1.0},
+                                    {"random_object_pose", false}}));
+  EXPECT_EQ(big["protocol"]["object_scale"], 2.0);
+  EXPECT_EQ(big["settings"]["com_shift_scale"], 0.5);
+  EXPECT_EQ(pose["protocol"]["random_object_pose"], true);
+  // Same start positions (the scene seed and the start draw do not depend on the object), other
+  // objects: the share of start positions inside differs somewhere.
+  EXPECT_NE(read_file(d + "/base/runs.csv"), read_file(d + "/big/runs.csv"));
+  EXPECT_NE(read_file(d + "/base/runs.csv"), read_file(d + "/pose/runs.csv"));
+  std::string err;
+  EXPECT_EQ(formbench(args + " --object-scale 0 --out " + d + "/zero", d, nullptr, &err), 2);
+  EXPECT_NE(err.find("--object-scale"), std::string::npos) << err;
+  EXPECT_FALSE(fs::exists(d + "/zero"));
+}
+
+}  // namespace harness_protocol

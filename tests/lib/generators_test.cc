@@ -133,6 +133,36 @@ TEST(Scenes, Table4ObjectsAreScaledForLargeTeams) {
   }
 }
 
+// Table IV's random object pose: a rigid motion of the same rectangle union (area and the
+// distances between outer vertices kept), inside the arena, CoM inside the moved object; the
+// object differs from the unposed one.
+TEST(Scenes, Table4RandomObjectPoseIsARigidMotionInsideTheArena) {
+  SceneSettings posed;
+  posed.random_object_pose = true;
+  int moved = 0;
+  for (std::uint64_t seed = 0; seed < 20; ++seed) {
+    for (int n : {3, 20}) {
+      const Scene a = generate_scene(Env::kTable4, n, seed);
+      const Scene b = generate_scene(Env::kTable4, n, seed, posed);
+      EXPECT_NEAR(a.footprint.area(), b.footprint.area(), 1e-12);
+      ASSERT_EQ(a.footprint.outer().size(), b.footprint.outer().size());
+      const Ring &ra = a.footprint.outer(), &rb = b.footprint.outer();
+      for (size_t i = 0; i < ra.size(); ++i)
+        EXPECT_NEAR(distance(ra[i], ra[(i + 1) % ra.size()]),
+                    distance(rb[i], rb[(i + 1) % rb.size()]), 1e-12);
+      const Box box = b.footprint.bounding_box();
+      if (a.footprint.bounding_box().width() <= 2 && a.footprint.bounding_box().height() <= 2) {
+        EXPECT_GE(box.min.x, -1 - 1e-12);
+        EXPECT_LE(box.max.x, 1 + 1e-12);
+      }
+      EXPECT_TRUE(b.footprint.contains(b.com));
+      EXPECT_FALSE(b.footprint.is_rectangle_union());  // rotated: a general polygon
+      moved += distance(a.footprint.centroid(), b.footprint.centroid()) > 1e-3;
+    }
+  }
+  EXPECT_GE(moved, 30);
+}
+
 TEST(Scenes, SameSeedSameJsonDifferentSeedDifferent) {
   for (Env env : {Env::kE1, Env::kE2, Env::kE3, Env::kE4, Env::kE5, Env::kTable4}) {
     const std::string a = scene_to_json(generate_scene(env, 5, 77)).dump();

@@ -89,6 +89,45 @@ TEST(EvalCli, JsonReportIsIdenticalForOneAndTwoJobs) {
   EXPECT_EQ(ja["episodes"][0]["final_positions"].size(), 5u);
 }
 
+// `eval --gains FILE` runs scripted:load-feedback with those gains: the default gains written to
+// a file give the same report as no --gains, changed gains other trajectories; with an actor,
+// or with a bad gains file, it is bad input.
+TEST(EvalCli, GainsFileSetsTheScriptedControllersGains) {
+  const std::string dir = ::testing::TempDir();
+  const std::string same = dir + "gains_same_" + std::to_string(::getpid()) + ".json";
+  const std::string slow = dir + "gains_slow_" + std::to_string(::getpid()) + ".json";
+  nlohmann::json g = gains_to_json(LoadFeedbackGains{});
+  std::ofstream(same) << g.dump();
+  g["k_enter"] = 0.3;
+  std::ofstream(slow) << g.dump();
+  const std::string base =
+      std::string(FORMBENCH_BINARY) +
+      " eval --policy scripted:load-feedback --env E1 --n 3 --runs 3 --max-steps 60 --format json";
+  const CommandResult plain = run_command_for_test(base);
+  const CommandResult with_same = run_command_for_test(base + " --gains " + same);
+  const CommandResult with_slow = run_command_for_test(base + " --gains " + slow);
+  ASSERT_EQ(plain.exit_code, 0) << plain.err;
+  ASSERT_EQ(with_same.exit_code, 0) << with_same.err;
+  ASSERT_EQ(with_slow.exit_code, 0) << with_slow.err;
+  nlohmann::json a = nlohmann::json::parse(plain.out), b = nlohmann::json::parse(with_same.out),
+                 c = nlohmann::json::parse(with_slow.out);
+  EXPECT_EQ(a["episodes"], b["episodes"]);
+  for (size_t k = 0; k < 3; ++k)
+    EXPECT_NE(a["episodes"][k]["trajectory_hash"], c["episodes"][k]["trajectory_hash"]) << k;
+  CommandResult r = run_command_for_test(std::string(FORMBENCH_BINARY) + " eval --policy " +
+                                         fixture_path_for_test("actor_2x16_tanh_n3.safetensors") +
+                                         " --env E1 --n 3 --runs 1 --gains " + same);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--gains applies to scripted:load-feedback only"), std::string::npos)
+      << r.err;
+  std::ofstream(slow) << R"({"k_enter": "fast"})";
+  r = run_command_for_test(base + " --gains " + slow);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find(slow), std::string::npos) << r.err;
+  std::remove(same.c_str());
+  std::remove(slow.c_str());
+}
+
 TEST(EvalCli, BadInputExitsWith2) {
   CommandResult r = run_command_for_test(std::string(FORMBENCH_BINARY) +
                                          " eval --policy scripted:load-feedback --env E9 --n 3");

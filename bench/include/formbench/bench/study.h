@@ -58,12 +58,30 @@ struct StudySettings {
   std::uint64_t seed = 1;            // study seed; every run seed derives from it
   int max_steps = 400;               // rollout length limit (Table III; SPEC §5)
   Shard shard{};
+  // Rollouts end at their first successful step, whose formation is scored (the SR/MES
+  // protocol); false (--no-stop): every rollout runs to max_steps and the last step's
+  // formation is scored, so success_rate becomes the sustained-success rate.
+  bool stop_at_success = true;
+  // Table IV protocol knobs (defaults: the paper's Table IV as formbench reads it): the object
+  // size P_s multiplied by object_scale, the CoM-shift sigma by com_shift_scale, and the object
+  // at a random pose (SceneSettings::random_object_pose).
+  double object_scale = 1.0;
+  double com_shift_scale = 1.0;
+  bool random_object_pose = false;
 };
+
+// The scene generator's settings of a study (the Table IV protocol knobs applied).
+SceneSettings scene_settings(const StudySettings& s);
+// The protocol of a study as JSON, every knob (recorded in summary.json): stop_at_success,
+// object_scale, com_shift_scale, random_object_pose.
+nlohmann::json protocol_to_json(const StudySettings& s);
 
 // Throws InputError when a setting is out of range (no methods, N < 1, runs < 1, ...).
 void validate(const StudySettings& s);
 
-// The settings as JSON (the part of summary.json and study.json that a resume must match).
+// The settings as JSON (the part of summary.json and study.json that a resume must match). The
+// protocol fields appear only when they differ from their defaults, so studies made before
+// they existed (and baselines such as results/ci) keep identical settings.
 nlohmann::json settings_to_json(const StudySettings& s);
 // Inverse of settings_to_json; source names the file in error messages.
 StudySettings settings_from_json(const nlohmann::json& j, const std::string& source);
@@ -78,6 +96,8 @@ struct RunSpec {
   std::uint64_t scene_seed = 0;   // scene (footprint, CoM, obstacles, start positions)
   std::uint64_t method_seed = 0;  // the method's own randomness
   int max_steps = 0;              // rollout length limit
+  bool stop_at_success = true;    // StudySettings::stop_at_success
+  SceneSettings scene{};          // scene_settings(study settings)
 };
 
 // Seed of the scene of run `run` for (env, n): SplitMix64 stream mixing of the study seed with

@@ -35,6 +35,12 @@ struct SceneSettings {
   double start_clearance = 0.01;    // extra gap between start positions and anything else
   int max_tries = 100000;           // rejection-sampling budget per placed item
   double agent_radius = 0;          // 0: default_agent_radius(N)
+  // Table IV only: the rectangle union at a random pose (uniform rotation, then a translation
+  // uniform in [-object_center_range, object_center_range]^2 narrowed so that its bounding box
+  // stays in the arena), as the paper's task description states. Off by default (the object is
+  // centred at the origin, axis-aligned); drawn after the footprint, so the default stream of
+  // random numbers is unchanged.
+  bool random_object_pose = false;
 };
 
 struct Scene {

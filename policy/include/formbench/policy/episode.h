@@ -125,4 +125,8 @@ EvaluationResult evaluate(Env env, int n, int runs, std::uint64_t seed,
 // "scripted:<name>" (see scripted.h) or the path of a weights file.
 std::unique_ptr<Controller> make_controller(const std::string& spec, bool stochastic = false);
 
+// The physics a controller runs on: an imported actor's own (its weights file's "physics", the
+// VMAS physics it was trained on), the defaults for scripted controllers.
+PhysicsSettings controller_physics(const Controller& c);
+
 }  // namespace formbench::policy
