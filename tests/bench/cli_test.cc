@@ -318,7 +318,7 @@ TEST(BenchCli, RenderWritesSvgFigures) {
 
 }  // namespace
 
-namespace harness_protocol {
+namespace {
 
 json summary_of(const std::string& dir) { return json::parse(read_file(dir + "/summary.json")); }
 json run_record(const std::string& dir, int index) {
@@ -418,4 +418,4 @@ TEST(BenchCli, Table4ProtocolKnobsAreRecordedAndChangeTheScenes) {
   EXPECT_FALSE(fs::exists(d + "/zero"));
 }
 
-}  // namespace harness_protocol
+}  // namespace
