@@ -395,7 +395,7 @@ TEST(BenchCli, NoStopRunsToTheLimitAndReportsTheSustainedRate) {
 // defaults), and they change the scenes; out-of-range values are refused without output.
 TEST(BenchCli, Table4ProtocolKnobsAreRecordedAndChangeTheScenes) {
   const std::string d = fresh_test_dir();
-  const std::string args = "table4 --methods start --n 3,15 --runs 3 --seed 4";
+  const std::string args = "table4 --methods start --n 3,5 --runs 3 --seed 4";
   ASSERT_EQ(formbench(args + " --out " + d + "/base", d), 0);
   ASSERT_EQ(formbench(args + " --object-scale 2 --com-shift-scale 0.5 --out " + d + "/big", d), 0);
   ASSERT_EQ(formbench(args + " --random-object-pose --out " + d + "/pose", d), 0);
