@@ -15,6 +15,7 @@ add_custom_target(formbench_git_revision
 add_library(formbench_bench
   src/study.cc
   src/store.cc
+  src/record_check.cc
   src/report.cc
   src/compare.cc
   src/figures.cc

@@ -159,8 +159,8 @@ def write_safetensors(path, tensors, metadata):
 def export(checkpoint, n_agents, out, activation="relu", u_range=1.0, layout=None):
     if n_agents < 1:
         raise ExportError("--n-agents must be at least 1")
-    if not (u_range > 0):
-        raise ExportError("--u-range must be positive")
+    if not (u_range > 0) or u_range == float("inf"):
+        raise ExportError("--u-range must be a positive finite number")
     layout = layout or PAPER_LAYOUT
     layers = find_layers(load_state(checkpoint), checkpoint)
     dim = layout_dimension(layout, n_agents)
@@ -171,6 +171,11 @@ def export(checkpoint, n_agents, out, activation="relu", u_range=1.0, layout=Non
     if layers[-1][0].shape[0] != 4:
         raise ExportError("%s: the actor's last layer has %d outputs, not 4 (loc and scale of "
                           "(v, omega))" % (checkpoint, layers[-1][0].shape[0]))
+    for k, (w, b) in enumerate(layers):
+        for what, t in (("weight", w), ("bias", b)):
+            # NaN or infinite parameters make every action NaN at run time: refuse them here.
+            if not bool(t.isfinite().all()):
+                raise ExportError("%s: layer %d %s has NaN or infinite values" % (checkpoint, k, what))
     tensors = {}
     for k, (w, b) in enumerate(layers):
         tensors["layers.%d.weight" % k] = w

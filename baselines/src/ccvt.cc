@@ -112,6 +112,19 @@ bool fit_tilt(const std::vector<Vec2>& y, const std::vector<double>& base, doubl
   return norm(g) <= tol;
 }
 
+// p strictly inside the counter-clockwise convex ring (beyond rounding of its scale).
+bool strictly_inside(const Ring& hull, Vec2 p) {
+  if (hull.size() < 3) return false;
+  double scale = 0;
+  for (const Vec2& v : hull) scale = std::max({scale, std::abs(v.x), std::abs(v.y)});
+  const double tol = 1e-12 * (1 + scale) * (1 + scale);
+  for (size_t i = 0; i < hull.size(); ++i) {
+    const Vec2 a = hull[i], b = hull[(i + 1) % hull.size()];
+    if ((b.x - a.x) * (p.y - a.y) - (b.y - a.y) * (p.x - a.x) <= tol) return false;
+  }
+  return true;
+}
+
 }  // namespace
 
 CcvtResult equal_mass_cvt(const Footprint& footprint, Vec2 com,
@@ -120,7 +133,13 @@ CcvtResult equal_mass_cvt(const Footprint& footprint, Vec2 com,
   validate(s);
   require(n >= 1, "CCVT needs at least one robot");
   require(is_finite(com), "CCVT: the CoM is not finite");
-  require(footprint.contains(com), "CCVT: the CoM lies outside the footprint");
+  // Any positive density on the footprint has its CoM strictly inside the footprint's convex
+  // hull, and the exponential tilt reaches every such point (the tilted mean spans the hull's
+  // interior). The CoM need not lie in the footprint itself: a uniform ring or U has its area
+  // centroid in the hole or the gap.
+  require(strictly_inside(footprint.convex_hull(), com),
+          "CCVT: the CoM lies outside the footprint's convex hull (no mass on the footprint has "
+          "this centre)");
   for (const DensityRegion& r : regions)
     require(std::isfinite(r.density) && r.density >= 0,
             "CCVT: a density region has an invalid density");

@@ -19,6 +19,7 @@
 #include "formbench/bench/study.h"
 #include "formbench/lib/error.h"
 #include "formbench/lib/instance.h"
+#include "formbench/lib/limits.h"
 #include "formbench/lib/svg.h"
 #include "formbench/milp/formation.h"
 #include "formbench/policy/episode.h"
@@ -214,6 +215,8 @@ int run_study_command(bench::StudySettings settings, const StudyOpts& o) {
   bench::StudyResult r;
   try {
     r = bench::run_study(settings, registry, scorer, ex);
+  } catch (const bench::StudyBusy&) {
+    throw;  // the directory is another process's study: never clean it up
   } catch (const InputError&) {
     bool finished_runs = false;
     for (const auto& e : std::filesystem::directory_iterator(o.out + "/runs", ec))
@@ -253,6 +256,8 @@ std::vector<Vec2> points_from_json(const json& a, const std::string& where) {
             where + ": expected [x, y] points");
     const Vec2 v{p[0].get<double>(), p[1].get<double>()};
     require(is_finite(v), where + ": non-finite coordinate");
+    require(std::abs(v.x) <= kMaxCoordinate && std::abs(v.y) <= kMaxCoordinate,
+            where + ": coordinate out of range (|value| > 1e9)");
     out.push_back(v);
   }
   return out;
@@ -331,6 +336,9 @@ void add_render_commands(CLI::App& app, Action* action) {
               o->trajectory + ": no \"trajectories\" array");
       std::vector<std::vector<Vec2>> paths;
       for (const json& p : j["trajectories"]) paths.push_back(points_from_json(p, o->trajectory));
+      require(paths.size() == inst.robots.size(),
+              o->trajectory + ": " + std::to_string(paths.size()) + " trajectories for " +
+                  std::to_string(inst.robots.size()) + " robots");
       Scene scene;
       scene.footprint = inst.footprint;
       scene.com = inst.com;

@@ -170,9 +170,10 @@ void add_policy_commands(CLI::App& app, Action* action) {
         print_json(evaluation_json(r, *c, s));
       } else {
         std::cout << fmt::format(
-            "{} {} N={} runs={}: SR {:.2f}% MES {:.2f} mean return {:.3f} "
+            "{} {} N={} runs={}: SR {:.2f}% MES {} mean return {:.3f} "
             "collisions/episode {:.2f} ({:.2f} s)\n",
-            c->name(), env_name(env), o->n, r.runs, 100 * r.sr, r.mes, r.mean_return,
+            c->name(), env_name(env), o->n, r.runs, 100 * r.sr,
+            std::isnan(r.mes) ? std::string("–") : fmt::format("{:.2f}", r.mes), r.mean_return,
             r.collisions_per_episode, r.wall_s);
       }
       return 0;

@@ -64,6 +64,22 @@ Tolerance Tolerances::lookup(const std::string& cell, const std::string& metric)
   return fallback;
 }
 
+// The per-cell metrics summary.json writes (report.cc), the only names a tolerance file can use.
+const std::set<std::string> kSummaryMetrics = {"runs",
+                                               "l1_mean",
+                                               "l1_std",
+                                               "l1_scored",
+                                               "success_rate",
+                                               "strict_success_rate",
+                                               "s_load_mean",
+                                               "s_load_std",
+                                               "max_load_diff_mean",
+                                               "max_load_diff_std",
+                                               "inside_rate",
+                                               "sr",
+                                               "mes",
+                                               "mes_std"};
+
 Tolerances parse_tolerances(const json& j, const std::string& source) {
   require(j.is_object(), source + ": a tolerance file is a JSON object");
   Tolerances t;
@@ -75,9 +91,17 @@ Tolerances parse_tolerances(const json& j, const std::string& source) {
   if (j.contains("metrics")) {
     const json& m = j["metrics"];
     require(m.is_object(), source + ": \"metrics\" must be an object");
-    for (auto it = m.begin(); it != m.end(); ++it)
+    for (auto it = m.begin(); it != m.end(); ++it) {
+      // "metric" or "method/env/N=n/metric": the metric is the last segment.
+      const std::string metric = it.key().substr(it.key().rfind('/') + 1);
+      require(kSummaryMetrics.count(metric) == 1,
+              source + ": metrics." + it.key() + ": unknown metric '" + metric +
+                  "' (summary.json has runs, l1_mean, l1_std, l1_scored, success_rate, "
+                  "strict_success_rate, s_load_mean, s_load_std, max_load_diff_mean, "
+                  "max_load_diff_std, inside_rate, sr, mes, mes_std)");
       t.by_key[it.key()] =
           parse_tolerance(it.value(), t.fallback, source + ": metrics." + it.key());
+    }
   }
   return t;
 }

@@ -1,6 +1,7 @@
 // The formbench command line. Bad input of any kind ends with one line on stderr and exit
 // code 2; solver outcomes (infeasible, time limit) are results, not errors.
 #include <iostream>
+#include <string>
 
 #include "cli_common.h"
 #include "formbench/lib/error.h"
@@ -18,6 +19,24 @@ int main(int argc, char** argv) {
   cli::add_bench_commands(app, &action);
   cli::check_unsigned_options(app);
   cli::check_output_options(app);
+  // CLI11 reports a misspelt subcommand as "A subcommand is required": name it instead.
+  {
+    CLI::App* level = &app;
+    for (int i = 1; i < argc && !level->get_subcommands({}).empty(); ++i) {
+      const std::string word = argv[i];
+      if (word.empty() || word[0] == '-') break;
+      CLI::App* next = nullptr;
+      for (CLI::App* sub : level->get_subcommands({}))
+        if (sub->check_name(word)) next = sub;
+      if (next == nullptr) {
+        std::cerr << "formbench: unknown subcommand '" << word << "'"
+                  << (level == &app ? std::string() : " of " + level->get_name()) << " (see --help)"
+                  << std::endl;
+        return 2;
+      }
+      level = next;
+    }
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::Success& e) {

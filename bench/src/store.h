@@ -4,6 +4,8 @@
 #include <string>
 #include <vector>
 
+#include "formbench/lib/error.h"
+
 namespace formbench::bench {
 
 // write_file_atomic of formbench/lib/io.h: a uniquely named temporary file in the same
@@ -19,6 +21,26 @@ void make_directories(const std::string& dir);
 std::string read_text_file(const std::string& path);
 
 bool file_exists(const std::string& path);
+
+// Another process holds the study directory (StudyLock); the CLI must not clean it up.
+class StudyBusy : public InputError {
+ public:
+  using InputError::InputError;
+};
+
+// An exclusive, non-blocking flock(2) on the directory itself, held for the object's lifetime
+// (and released by the kernel if the process dies): two studies on one --out cannot run at
+// once. Throws StudyBusy naming dir when another process holds it.
+class StudyLock {
+ public:
+  explicit StudyLock(const std::string& dir);
+  ~StudyLock();
+  StudyLock(const StudyLock&) = delete;
+  StudyLock& operator=(const StudyLock&) = delete;
+
+ private:
+  int fd_ = -1;
+};
 
 // dir + "/" + name without doubling the separator.
 std::string join_path(const std::string& dir, const std::string& name);

@@ -14,8 +14,11 @@
 #include "formbench/bench/report.h"
 #include "formbench/bench/version.h"
 #include "formbench/lib/error.h"
+#include "formbench/lib/instance.h"
+#include "formbench/lib/limits.h"
 #include "formbench/lib/load_model.h"
 #include "formbench/lib/random.h"
+#include "record_check.h"
 #include "store.h"
 
 namespace formbench::bench {
@@ -110,7 +113,8 @@ void validate(const StudySettings& s) {
   require(!s.ns.empty(), "a study needs at least one team size N");
   require(!s.envs.empty(), "a study needs at least one environment");
   for (int n : s.ns)
-    require(n >= 1 && n <= 200, "team size N must be in 1..200, got " + std::to_string(n));
+    require(n >= 1 && n <= kMaxRobots, "team size N must be in 1.." + std::to_string(kMaxRobots) +
+                                           ", got " + std::to_string(n));
   require(s.runs >= 1 && s.runs <= 1000000, "--runs must be in 1..1000000");
   require(s.max_steps >= 1, "--max-steps must be at least 1");
   require(s.shard.count >= 1 && s.shard.index >= 0 && s.shard.index < s.shard.count,
@@ -411,6 +415,7 @@ RunRecord record_from_json(const json& j, const std::string& source) {
   } catch (const InputError& e) {
     throw InputError(source + ": " + e.what());
   }
+  check_record(r, source);  // impossible values never reach the tables
   return r;
 }
 
@@ -438,7 +443,7 @@ std::vector<std::optional<RunRecord>> load_finished(const std::string& dir,
     if (!file_exists(path)) continue;
     json j;
     try {
-      j = json::parse(read_text_file(path));
+      j = read_json_file(path);
     } catch (const json::parse_error& e) {
       throw InputError(path + ": not valid JSON (" + std::string(e.what()) + ")");
     }
@@ -490,13 +495,14 @@ StudyResult run_study(const StudySettings& settings, const MethodRegistry& regis
   const std::string dir = options.out_dir;
   const std::string study_path = join_path(dir, "study.json");
   make_directories(join_path(dir, "runs"));
+  const StudyLock lock(dir);  // before anything is read or written: one study per directory
   if (file_exists(study_path)) {
     require(options.resume, dir +
                                 ": already holds a study; pass --resume to continue it or "
                                 "choose another --out");
     json stored;
     try {
-      stored = json::parse(read_text_file(study_path));
+      stored = read_json_file(study_path);
     } catch (const json::parse_error&) {
       throw InputError(study_path + ": not valid JSON");
     }
@@ -591,7 +597,7 @@ StoredStudy read_study_dir(const std::string& dir) {
   require(file_exists(path), dir + ": no study.json (not a formbench study directory)");
   StoredStudy s;
   try {
-    s.study = json::parse(read_text_file(path));
+    s.study = read_json_file(path);
   } catch (const json::parse_error&) {
     throw InputError(path + ": not valid JSON");
   }

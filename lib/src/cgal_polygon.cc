@@ -40,23 +40,31 @@ Ring to_ring(const Polygon& p) {
   return r;
 }
 
-// Drops vertices where the boundary goes straight on (exact test).
+// Drops vertices where the boundary goes straight on (exact test), in one pass with a stack:
+// linear in the vertex count (erasing from a vector and rescanning was quadratic, minutes for
+// the union of 10^4 rectangles).
 Polygon without_collinear(const Polygon& p) {
-  std::vector<Point> pts(p.vertices_begin(), p.vertices_end());
+  std::vector<Point> out;
+  out.reserve(p.size());
+  for (auto it = p.vertices_begin(); it != p.vertices_end(); ++it) {
+    if (!out.empty() && out.back() == *it) continue;
+    while (out.size() >= 2 && CGAL::collinear(out[out.size() - 2], out.back(), *it)) out.pop_back();
+    out.push_back(*it);
+  }
+  // Where the ring closes: the last and first vertices may still be straight-on.
   bool changed = true;
-  while (changed && pts.size() > 3) {
+  while (changed && out.size() > 3) {
     changed = false;
-    for (size_t i = 0; i < pts.size() && pts.size() > 3; ++i) {
-      const Point& a = pts[(i + pts.size() - 1) % pts.size()];
-      const Point& b = pts[(i + 1) % pts.size()];
-      if (CGAL::collinear(a, pts[i], b) || a == pts[i]) {
-        pts.erase(pts.begin() + static_cast<long>(i));
-        changed = true;
-        --i;
-      }
+    if (out.front() == out.back() ||
+        CGAL::collinear(out[out.size() - 2], out.back(), out.front())) {
+      out.pop_back();
+      changed = true;
+    } else if (CGAL::collinear(out.back(), out.front(), out[1])) {
+      out.erase(out.begin());
+      changed = true;
     }
   }
-  return Polygon(pts.begin(), pts.end());
+  return Polygon(out.begin(), out.end());
 }
 
 bool rings_cross(const Polygon& a, const Polygon& b) {
@@ -135,7 +143,8 @@ Footprint::Footprint(Ring outer, std::vector<Ring> holes) {
 
 Footprint Footprint::from_rectangles(const std::vector<Rect>& rects) {
   require(!rects.empty(), "rectangle union is empty");
-  CGAL::Polygon_set_2<K> set;
+  std::vector<Polygon> polys;
+  polys.reserve(rects.size());
   for (size_t i = 0; i < rects.size(); ++i) {
     const Rect& r = rects[i];
     const std::string name = "rectangle " + std::to_string(i);
@@ -149,8 +158,12 @@ Footprint Footprint::from_rectangles(const std::vector<Rect>& rects) {
     p.push_back(Point(r.xmax, r.ymin));
     p.push_back(Point(r.xmax, r.ymax));
     p.push_back(Point(r.xmin, r.ymax));
-    set.join(p);
+    polys.push_back(std::move(p));
   }
+  // One aggregated join (CGAL's divide-and-conquer sweep over all rectangles) instead of joining
+  // them one by one, which rebuilt the growing arrangement each time: 1000 rectangles took 30 s.
+  CGAL::Polygon_set_2<K> set;
+  set.join(polys.begin(), polys.end());
   std::vector<PolygonWithHoles> parts;
   set.polygons_with_holes(std::back_inserter(parts));
   require(parts.size() == 1,

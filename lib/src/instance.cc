@@ -1,14 +1,17 @@
 #include "formbench/lib/instance.h"
 
 #include <unistd.h>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 
 #include "formbench/lib/error.h"
 #include "formbench/lib/io.h"
+#include "formbench/lib/limits.h"
 
 namespace formbench {
 namespace {
@@ -25,10 +28,6 @@ double number(const json& j, const std::string& source, const std::string& where
   if (!std::isfinite(v)) fail(source, where + " is not finite");
   return v;
 }
-
-// Coordinates are metres; beyond this magnitude sums of squares over a team overflow or lose
-// every significant digit (the load model and the MILP's exact bounds), so they are refused.
-constexpr double kMaxCoordinate = 1e9;
 
 double coordinate(const json& j, const std::string& source, const std::string& where) {
   const double v = number(j, source, where);
@@ -129,20 +128,55 @@ Obstacle parse_obstacle(const json& j, const std::string& source, const std::str
   fail(source, where + " must be {\"circle\": ...} or {\"box\": ...}");
 }
 
+// Closed test: on the hull's boundary counts as inside (up to rounding of the hull's area scale).
+bool in_convex_hull(const Ring& hull, Vec2 p) {
+  double scale = 0;
+  for (const Vec2& v : hull) scale = std::max({scale, std::abs(v.x), std::abs(v.y)});
+  const double tol = 1e-12 * (1 + scale) * (1 + scale);
+  for (std::size_t i = 0; i < hull.size(); ++i) {
+    const Vec2 a = hull[i], b = hull[(i + 1) % hull.size()];
+    if ((b.x - a.x) * (p.y - a.y) - (b.y - a.y) * (p.x - a.x) < -tol) return false;
+  }
+  return true;
+}
+
+std::string format_number(double v) {
+  std::ostringstream ss;
+  ss << v;
+  return ss.str();
+}
+
 }  // namespace
 
 Instance parse_instance(const json& j, const std::string& source) {
   if (!j.is_object()) fail(source, "an instance must be a JSON object");
   if (!j.contains("footprint")) fail(source, "missing key \"footprint\"");
   if (!j.contains("robots")) fail(source, "missing key \"robots\"");
-  Instance inst;
-  inst.footprint = parse_footprint(j["footprint"], source);
   const json& rs = j["robots"];
   if (!rs.is_array()) fail(source, "\"robots\" must be a list of [x, y] positions");
   if (rs.empty()) fail(source, "\"robots\" is empty (need at least one robot)");
+  if (rs.size() > static_cast<std::size_t>(kMaxRobots))
+    fail(source, std::to_string(rs.size()) + " robots: more than " + std::to_string(kMaxRobots) +
+                     " robots (formbench's documented limit)");
+  if (j.contains("n")) {
+    const json& jn = j["n"];
+    if (!jn.is_number_integer() && !jn.is_number_unsigned())
+      fail(source, "\"n\" must be an integer (the number of robots)");
+    if (jn.get<long long>() != static_cast<long long>(rs.size()))
+      fail(source,
+           "\"n\" is " + jn.dump() + " but there are " + std::to_string(rs.size()) + " robots");
+  }
+  Instance inst;
+  inst.footprint = parse_footprint(j["footprint"], source);
   for (size_t i = 0; i < rs.size(); ++i)
     inst.robots.push_back(point(rs[i], source, "robots[" + std::to_string(i) + "]"));
   inst.com = j.contains("com") ? point(j["com"], source, "com") : inst.footprint.centroid();
+  // Any mass on the footprint has its centre in the footprint's convex hull (for a ring or a U
+  // that may be outside the footprint itself); a CoM beyond the hull is no object's.
+  if (!in_convex_hull(inst.footprint.convex_hull(), inst.com))
+    fail(source, "com (" + format_number(inst.com.x) + ", " + format_number(inst.com.y) +
+                     ") lies outside the footprint's convex hull: no mass on the footprint has "
+                     "this centre");
   const int n = static_cast<int>(inst.robots.size());
   if (j.contains("spacing")) {
     inst.spacing = number(j["spacing"], source, "spacing");
@@ -159,20 +193,47 @@ Instance parse_instance(const json& j, const std::string& source) {
   return inst;
 }
 
-json read_json_file(const std::string& path) {
-  const std::string text = read_input_file(path);
+namespace {
+
+// Thrown by the parser callback at a key already seen in the same object.
+struct DuplicateKey {
+  std::string key;
+};
+
+}  // namespace
+
+json parse_json_text(const std::string& text, const std::string& source) {
+  // One set of keys per open object; nlohmann keeps the last of duplicate keys silently.
+  std::vector<std::set<std::string>> open;
+  const json::parser_callback_t check = [&open](int, json::parse_event_t event, json& parsed) {
+    if (event == json::parse_event_t::object_start) {
+      open.emplace_back();
+    } else if (event == json::parse_event_t::object_end) {
+      if (!open.empty()) open.pop_back();
+    } else if (event == json::parse_event_t::key && !open.empty()) {
+      std::string key = parsed.get<std::string>();
+      if (!open.back().insert(key).second) throw DuplicateKey{std::move(key)};
+    }
+    return true;
+  };
   try {
-    return json::parse(text);
+    return json::parse(text, check);
+  } catch (const DuplicateKey& d) {
+    throw InputError(source + ": duplicate key \"" + d.key + "\" in a JSON object");
   } catch (const json::out_of_range&) {
     // nlohmann rejects numbers beyond double range (e.g. 1e999): they would be infinite.
-    throw InputError(path + ": a number is not finite (out of double range)");
+    throw InputError(source + ": a number is not finite (out of double range)");
   } catch (const json::parse_error& e) {
     std::string what = e.what();
     // nlohmann's message: "[json.exception.parse_error.101] parse error at line 1, column 2: ..."
     const auto pos = what.find("parse error");
     if (pos != std::string::npos) what = what.substr(pos);
-    throw InputError(path + ": malformed JSON: " + what);
+    throw InputError(source + ": malformed JSON: " + what);
   }
+}
+
+json read_json_file(const std::string& path) {
+  return parse_json_text(read_input_file(path), path);
 }
 
 Instance read_instance(const std::string& path) {

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "formbench/lib/error.h"
+#include "formbench/lib/limits.h"
 #include "formbench/lib/mass_model.h"
 
 namespace formbench {
@@ -59,7 +60,7 @@ Obstacle draw_obstacle(Env env, Rng& rng, const SceneSettings& s, Vec2 c) {
 
 Scene generate_scene(Env env, int n, std::uint64_t seed, const SceneSettings& s) {
   require(n >= 1, "scene needs at least one robot");
-  require(n <= 200, "scene supports at most 200 robots");
+  require(n <= kMaxRobots, "scene supports at most " + std::to_string(kMaxRobots) + " robots");
   Rng rng(seed);
   Scene sc;
   sc.env = env;

@@ -5,10 +5,12 @@
 #include <chrono>
 #include <cstring>
 #include <exception>
+#include <limits>
 #include <mutex>
 #include <thread>
 
 #include "formbench/lib/error.h"
+#include "formbench/lib/limits.h"
 #include "formbench/policy/scripted.h"
 
 namespace formbench::policy {
@@ -177,7 +179,7 @@ EvaluationResult evaluate(Env env, int n, int runs, std::uint64_t seed,
   // and 2e9 runs ended in std::bad_alloc.
   require(runs >= 1 && runs <= 1000000, "--runs must lie in [1, 1000000]");
   require(jobs >= 1, "--jobs must be at least 1");
-  require(n >= 1 && n <= 200, "--n must lie in [1, 200]");
+  require(n >= 1 && n <= kMaxRobots, "--n must lie in [1, " + std::to_string(kMaxRobots) + "]");
   require(controller.team_size() == 0 || controller.team_size() == n,
           controller.name() + " was built for N = " + std::to_string(controller.team_size()) +
               " agents, not N = " + std::to_string(n));
@@ -233,7 +235,8 @@ EvaluationResult evaluate(Env env, int n, int runs, std::uint64_t seed,
     r.collisions_per_episode += e.collision_steps / runs;
   }
   r.sr = static_cast<double>(successes) / runs;
-  r.mes = successes > 0 ? steps / successes : 0.0;
+  // Undefined when no run succeeded: NaN (null in JSON, "–" in text), never 0.
+  r.mes = successes > 0 ? steps / successes : std::numeric_limits<double>::quiet_NaN();
   r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return r;
 }

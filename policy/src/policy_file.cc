@@ -3,15 +3,17 @@
 #include <cmath>
 
 #include "formbench/lib/error.h"
+#include "formbench/lib/instance.h"
+#include "formbench/lib/limits.h"
 
 namespace formbench::policy {
 namespace {
 
 nlohmann::json parse_meta_json(const std::string& text, const std::string& where) {
   try {
-    return nlohmann::json::parse(text);
-  } catch (const nlohmann::json::exception&) {
-    throw InputError(where + " is not valid JSON");
+    return parse_json_text(text, where);  // lib's one JSON reader: duplicate keys refused
+  } catch (const InputError& e) {
+    throw InputError(where + " is not valid JSON (" + e.what() + ")");
   }
 }
 
@@ -32,13 +34,13 @@ LoadedPolicy policy_from_safetensors(const SafetensorsFile& file, const std::str
     const std::string& s = meta_key("n_agents");
     char* end = nullptr;
     const long v = std::strtol(s.c_str(), &end, 10);
-    require(end && *end == '\0' && !s.empty() && v >= 1 && v <= 200,
-            source + ": __metadata__ n_agents '" + s + "' is not an integer in [1, 200]");
+    require(end && *end == '\0' && !s.empty() && v >= 1 && v <= kMaxRobots,
+            source + ": __metadata__ n_agents '" + s + "' is not an integer in [1, " +
+                std::to_string(kMaxRobots) + "]");
     meta.n_agents = static_cast<int>(v);
   }
-  meta.activation = md.count("activation") ? parse_activation(md.at("activation"),
-                                                              source + ": __metadata__ activation")
-                                           : Activation::kReLU;
+  // Required like n_agents: a file without it used to run silently as ReLU.
+  meta.activation = parse_activation(meta_key("activation"), source + ": __metadata__ activation");
   if (md.count("u_range")) {
     const std::string& s = md.at("u_range");
     char* end = nullptr;

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "formbench/lib/error.h"
+#include "formbench/lib/instance.h"
 
 namespace formbench::policy {
 namespace {
@@ -88,9 +89,11 @@ SafetensorsFile parse_safetensors(const std::string& bytes, const std::string& s
     fail("header length " + std::to_string(header_len) + " is too short for a JSON object");
   nlohmann::json header;
   try {
-    header = nlohmann::json::parse(bytes.begin() + 8,
-                                   bytes.begin() + 8 + static_cast<std::ptrdiff_t>(header_len));
-  } catch (const nlohmann::json::exception& e) {
+    // lib's JSON reader: duplicate keys are refused (nlohmann keeps the last one silently).
+    header = parse_json_text(
+        std::string(bytes.begin() + 8, bytes.begin() + 8 + static_cast<std::ptrdiff_t>(header_len)),
+        "header");
+  } catch (const InputError& e) {
     fail(std::string("header is not valid JSON (") + e.what() + ")");
   }
   if (!header.is_object()) fail("header is not a JSON object");
@@ -127,6 +130,11 @@ SafetensorsFile parse_safetensors(const std::string& bytes, const std::string& s
     std::uint64_t count = 1;
     for (const auto& d : e["shape"]) {
       if (!d.is_number_integer()) fail_tensor(name, "shape entries must be integers");
+      // An unsigned beyond 2^63 - 1 (2^64 - 1, say) read as int64 wrapped to a "negative
+      // dimension -1": it is refused for what it is.
+      if (d.is_number_unsigned() && d.get<std::uint64_t>() > (std::uint64_t{1} << 40))
+        fail_tensor(
+            name, "dimension " + std::to_string(d.get<std::uint64_t>()) + " in shape is too large");
       const std::int64_t v = d.get<std::int64_t>();
       if (v < 0) fail_tensor(name, "negative dimension " + std::to_string(v) + " in shape");
       if (v > 0 && count > (std::uint64_t{1} << 40) / static_cast<std::uint64_t>(v))
@@ -135,7 +143,7 @@ SafetensorsFile parse_safetensors(const std::string& bytes, const std::string& s
       t.shape.push_back(v);
     }
     for (const auto& o : e["data_offsets"])
-      if (!o.is_number_integer() || o.get<std::int64_t>() < 0)
+      if (!o.is_number_integer() || (!o.is_number_unsigned() && o.get<std::int64_t>() < 0))
         fail_tensor(name, "data_offsets must be non-negative integers");
     const std::uint64_t begin = e["data_offsets"][0].get<std::uint64_t>();
     const std::uint64_t end = e["data_offsets"][1].get<std::uint64_t>();

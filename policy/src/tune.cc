@@ -6,6 +6,7 @@
 #include <nlopt.hpp>
 
 #include "formbench/lib/error.h"
+#include "formbench/lib/limits.h"
 
 namespace formbench::policy {
 
@@ -39,7 +40,8 @@ TuneResult tune_load_feedback(
   require(s.max_evaluations >= 1, "--max-evals must be at least 1");
   // Checked here, not only inside evaluate(): NLopt stops on any exception from the objective,
   // and a bad setting must not pass for a finished run with zero evaluations.
-  for (int n : s.team_sizes) require(n >= 1 && n <= 200, "--n must lie in [1, 200]");
+  for (int n : s.team_sizes)
+    require(n >= 1 && n <= kMaxRobots, "--n must lie in [1, " + std::to_string(kMaxRobots) + "]");
   require(s.jobs >= 1, "--jobs must be at least 1");
   require(s.episode.max_steps >= 1, "--max-steps must be at least 1");
   // Training scenes must never be evaluation scenes.

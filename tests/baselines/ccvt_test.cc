@@ -155,12 +155,49 @@ TEST(Ccvt, DeterministicForASeed) {
             equal_mass_cvt(sc.footprint, sc.com, {}, 5, CcvtSettings{}, b).positions);
 }
 
+// A uniform ring or U has its area centroid in the hole or the gap: a CoM its mass does have.
+// CCVT refused it ("the CoM lies outside the footprint"); the tilted density reaches any point
+// strictly inside the footprint's convex hull. The positions stay inside the footprint and
+// balance the object.
+TEST(Ccvt, SupportsTheCoMOfARingAndAUWhereItLiesOutsideTheFootprint) {
+  const Footprint ring(Ring{{0, 0}, {3, 0}, {3, 3}, {0, 3}},
+                       {Ring{{1, 1}, {1, 2}, {2, 2}, {2, 1}}});
+  const Footprint u = Footprint::from_rectangles({{0, 0, 3, 0.4}, {0, 0, 0.5, 3}, {2.5, 0, 3, 3}});
+  const Footprint l = test_helpers::l_shape_with_cavities();
+  const struct {
+    const char* name;
+    Footprint f;
+    Vec2 com;
+  } cases[] = {{"ring", ring, ring.centroid()},
+               {"U", u, u.centroid()},
+               {"U, shifted CoM", u, {1.2, 1.6}},
+               {"L, CoM in a cavity", l, {0.17, 0.17}}};
+  for (const auto& c : cases) {
+    ASSERT_FALSE(c.f.contains(c.com)) << c.name;  // the case the issue is about
+    const double size = std::sqrt(c.f.area());
+    for (int n : {3, 5, 10}) {
+      Rng rng(7);
+      const CcvtResult r = equal_mass_cvt(c.f, c.com, {}, n, CcvtSettings{}, rng);
+      EXPECT_LT(distance(r.density_com, c.com), 1e-10 * size) << c.name << " N=" << n;
+      // sampling error of the tilted density (measured up to 2.4e-3 here)
+      EXPECT_LT(distance(r.sample_com, c.com), 5e-3 * size) << c.name << " N=" << n;
+      ASSERT_EQ(r.positions.size(), static_cast<size_t>(n));
+      for (const Vec2& p : r.positions) EXPECT_TRUE(c.f.contains(p)) << c.name << " N=" << n;
+      const LoadResult loads = evaluate_loads(c.f, c.com, r.positions);
+      EXPECT_TRUE(loads.all_inside) << c.name << " N=" << n;
+      if (r.projected == 0) {
+        EXPECT_LT(distance(mean_of(r.positions), c.com), 1e-3 * size) << c.name << " N=" << n;
+        EXPECT_TRUE(loads.success) << c.name << " N=" << n << " S_load " << loads.s_load;
+      }
+    }
+  }
+}
+
 TEST(Ccvt, RejectsBadInput) {
   const Footprint f = test_helpers::l_shape_with_cavities();
   Rng rng(1);
   EXPECT_THROW(equal_mass_cvt(f, {0.3, 0.05}, {}, 0, CcvtSettings{}, rng), InputError);
-  EXPECT_THROW(equal_mass_cvt(f, {0.17, 0.17}, {}, 3, CcvtSettings{}, rng), InputError);  // cavity
-  EXPECT_THROW(equal_mass_cvt(f, {0.8, 0.8}, {}, 3, CcvtSettings{}, rng), InputError);    // notch
+  EXPECT_THROW(equal_mass_cvt(f, {0.8, 0.8}, {}, 3, CcvtSettings{}, rng), InputError);  // notch
   EXPECT_THROW(equal_mass_cvt(f, {std::nan(""), 0.1}, {}, 3, CcvtSettings{}, rng), InputError);
 }
 

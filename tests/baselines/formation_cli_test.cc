@@ -138,13 +138,17 @@ TEST(FormationCli, BadInstancesExitTwoNamingTheFile) {
   }
   const CliRun r = run_cli("formation --method ccvt");
   EXPECT_EQ(r.code, 2);
-  // --svg also runs ccvt, whose error ("CCVT: the CoM lies outside the footprint") did not name
-  // the file nor say why a random formation failed.
+  // --svg also runs ccvt, whose error did not name the file nor say why a random formation
+  // failed. A CoM on the edge of the hull passes the instance check (a mass on the boundary
+  // has it) but no positive density has it.
+  const std::string com_on_edge = write_temp(
+      "com_on_edge.json",
+      R"({"footprint": {"rectangles": [[0,0,1,1]]}, "com": [1, 0.5], "robots": [[0.5, 0.5]]})");
   const std::string svg = temp_path("com_outside.svg");
-  const CliRun f = run_cli("formation --method random --instance " + com_outside + " --svg " + svg);
+  const CliRun f = run_cli("formation --method random --instance " + com_on_edge + " --svg " + svg);
   EXPECT_EQ(f.code, 2);
   EXPECT_TRUE(f.out.empty()) << f.out;
-  EXPECT_NE(f.err.find(com_outside + ": --svg draws every baseline, and ccvt failed"),
+  EXPECT_NE(f.err.find(com_on_edge + ": --svg draws every baseline, and ccvt failed"),
             std::string::npos)
       << f.err;
   EXPECT_TRUE(slurp(svg).empty());

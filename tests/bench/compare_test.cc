@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "formbench/lib/error.h"
+#include "tests/test_util.h"
 
 namespace formbench::bench {
 namespace {
@@ -113,6 +114,27 @@ TEST(Compare, ToleranceFileParsing) {
                           R"({"metrics": {"l1_mean": {"abs": "x"}}})",
                           R"({"metrics": {"l1_mean": {"absolute": 1}}})"})
     EXPECT_THROW(parse_tolerances(json::parse(bad), "t"), InputError) << bad;
+}
+
+// A misspelt metric name used to be accepted and never matched: the check it meant to loosen
+// or tighten silently kept the default.
+TEST(Compare, ToleranceFileRefusesUnknownMetricNames) {
+  EXPECT_THROW_MSG(
+      parse_tolerances(json::parse(R"({"metrics": {"succes_rate": {"abs": 1}}})"), "tol.json"),
+      InputError, "tol.json: metrics.succes_rate: unknown metric 'succes_rate'");
+  EXPECT_THROW_MSG(
+      parse_tolerances(json::parse(R"({"metrics": {"ccvt/table4/N=5/l1_men": {"abs": 1}}})"), "t"),
+      InputError, "unknown metric 'l1_men'");
+  // Every metric summary.json writes is accepted, bare or cell-qualified (a method name may
+  // hold a slash: policy:dir/file).
+  for (const char* m : {"runs", "l1_mean", "l1_std", "l1_scored", "success_rate",
+                        "strict_success_rate", "s_load_mean", "s_load_std", "max_load_diff_mean",
+                        "max_load_diff_std", "inside_rate", "sr", "mes", "mes_std"}) {
+    EXPECT_NO_THROW(parse_tolerances(json{{"metrics", {{m, {{"abs", 1}}}}}}, "t")) << m;
+    EXPECT_NO_THROW(parse_tolerances(
+        json{{"metrics", {{std::string("policy:a/b.st/E1/N=3/") + m, {{"abs", 1}}}}}}, "t"))
+        << m;
+  }
 }
 
 }  // namespace

@@ -403,3 +403,57 @@ TEST(StudyRun, ResumeRefusesACorruptOrForeignRunFile) {
 
 }  // namespace
 }  // namespace formbench::bench
+
+namespace formbench::bench {
+namespace {
+
+// --resume validates every stored record against the study's own scenes: hand-edited records
+// with impossible values (they used to enter the tables) are refused, naming the file.
+TEST(StudyRun, ResumeRefusesRecordsWithImpossibleValues) {
+  const StudySettings s = small_table4({"start"});
+  ExecutionOptions ex;
+  ex.out_dir = fresh_test_dir();
+  ASSERT_TRUE(run_study(s, builtin_registry(), centroid_shift_scorer(), ex).complete);
+  ex.resume = true;
+  const std::string f = ex.out_dir + "/runs/00000003.json";
+  const nlohmann::json good = nlohmann::json::parse(read_file(f));
+  struct Edit {
+    const char* what;
+    std::function<void(nlohmann::json&)> edit;
+  };
+  const std::vector<Edit> edits = {
+      {"negative L1", [](nlohmann::json& j) { j["score"]["l1_cost"] = -1.0; }},
+      {"L1 below bound",
+       [](nlohmann::json& j) {
+         j["score"]["bound"] = 5.0;
+         j["score"]["l1_cost"] = 1.0;
+       }},
+      {"S_load 1e308", [](nlohmann::json& j) { j["s_load"] = 1e308; }},
+      {"S_load -0.5", [](nlohmann::json& j) { j["s_load"] = -0.5; }},
+      {"S_load edited", [](nlohmann::json& j) { j["s_load"] = 0.123456; }},
+      {"more inside than N", [](nlohmann::json& j) { j["num_inside"] = 99; }},
+      {"success flipped", [](nlohmann::json& j) { j["success"] = !j["success"].get<bool>(); }},
+      {"NaN max_load_diff", [](nlohmann::json& j) { j["max_load_diff"] = nullptr; }},
+      {"formation of another size", [](nlohmann::json& j) { j["formation"].erase(0); }},
+      {"unknown status", [](nlohmann::json& j) { j["score"]["status"] = "great"; }},
+      {"negative time", [](nlohmann::json& j) { j["method_s"] = -3.0; }},
+      {"wrong seed", [](nlohmann::json& j) { j["scene_seed"] = 7; }},
+  };
+  for (const Edit& e : edits) {
+    nlohmann::json j = good;
+    e.edit(j);
+    std::ofstream(f, std::ios::binary | std::ios::trunc) << j.dump();
+    try {
+      run_study(s, builtin_registry(), centroid_shift_scorer(), ex);
+      ADD_FAILURE() << e.what << ": accepted";
+    } catch (const InputError& err) {
+      EXPECT_NE(std::string(err.what()).find("00000003.json"), std::string::npos)
+          << e.what << ": " << err.what();
+    }
+  }
+  std::ofstream(f, std::ios::binary | std::ios::trunc) << good.dump();
+  EXPECT_TRUE(run_study(s, builtin_registry(), centroid_shift_scorer(), ex).complete);
+}
+
+}  // namespace
+}  // namespace formbench::bench

@@ -215,6 +215,32 @@ TEST(RectangleUnion, ConvertsExactly) {
   }
 }
 
+// Many rectangles at once (the union is one aggregated CGAL join and a linear collinear-vertex
+// pass): the area against the grid oracle, no straight-on vertex left, membership.
+TEST(RectangleUnion, ManyRectanglesMatchTheGridOracle) {
+  std::vector<Rect> rects;
+  for (int i = 0; i < 150; ++i) {
+    const double y = (i * 7) % 5;
+    rects.push_back({double(i), y, i + 2.0 + (i % 3), y + 4});
+  }
+  const Footprint f = Footprint::from_rectangles(rects);
+  EXPECT_DOUBLE_EQ(f.area(), union_area(rects));
+  std::vector<Ring> rings = f.holes();
+  rings.push_back(f.outer());
+  for (const Ring& r : rings)
+    for (std::size_t i = 0; i < r.size(); ++i) {  // integer coordinates: exact cross products
+      const Vec2 a = r[(i + r.size() - 1) % r.size()], b = r[i], c = r[(i + 1) % r.size()];
+      EXPECT_NE((b.x - a.x) * (c.y - b.y) - (b.y - a.y) * (c.x - b.x), 0.0) << i;
+    }
+  Rng rng(5);
+  for (int k = 0; k < 2000; ++k) {
+    const Vec2 p{rng.uniform(-1, 155), rng.uniform(-1, 9)};
+    const bool in_rects =
+        std::any_of(rects.begin(), rects.end(), [&](const Rect& r) { return r.contains(p); });
+    EXPECT_EQ(f.contains(p), in_rects) << p.x << " " << p.y;
+  }
+}
+
 TEST(RectangleUnion, RingWithCavityKeepsTheHole) {
   // Four bars around a square cavity.
   const Footprint f =

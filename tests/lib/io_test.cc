@@ -12,7 +12,9 @@
 #include <gtest/gtest.h>
 
 #include "formbench/lib/error.h"
+#include "formbench/lib/instance.h"
 #include "formbench/lib/io.h"
+#include "formbench/lib/limits.h"
 #include "tests/test_util.h"
 
 namespace formbench {
@@ -133,6 +135,64 @@ TEST(InputFiles, DevZeroAndFifosAreRefusedWithOneLine) {
     EXPECT_EQ(r.exit_code, 2) << r.err;
     EXPECT_NE(r.err.find(in + ": not a regular file"), std::string::npos) << r.err;
   }
+}
+
+// Instances that used to be accepted silently: a CoM no mass on the footprint can have (outside
+// its convex hull), an "n" that disagrees with the robots, duplicate keys (the last one won),
+// more robots than the documented limit.
+TEST(InstanceFiles, RefuseImpossibleCoMsMismatchedNDuplicateKeysAndTooManyRobots) {
+  const std::string dir = temp_dir();
+  std::string many = "[";
+  for (int i = 0; i <= kMaxRobots; ++i) many += std::string(i ? "," : "") + "[0.5,0.5]";
+  many += "]";
+  const struct {
+    const char* name;
+    std::string content, message;
+  } cases[] = {
+      {"com_outside",
+       R"({"footprint": {"rectangles": [[0,0,1,1]]}, "robots": [[0.5,0.5]], "com": [3, 0.5]})",
+       "com (3, 0.5) lies outside the footprint's convex hull"},
+      {"n_disagrees",
+       R"({"footprint": {"rectangles": [[0,0,1,1]]}, "robots": [[0.5,0.5]], "n": 4})",
+       "\"n\" is 4 but there are 1 robots"},
+      {"n_not_integer",
+       R"({"footprint": {"rectangles": [[0,0,1,1]]}, "robots": [[0.5,0.5]], "n": 1.5})",
+       "\"n\" must be an integer"},
+      {"duplicate_top",
+       R"({"footprint": {"rectangles": [[0,0,1,1]]}, "robots": [[0.5,0.5]], "robots": [[0.2,0.2]]})",
+       "duplicate key \"robots\""},
+      {"duplicate_nested",
+       R"({"footprint": {"rectangles": [[0,0,1,1]], "rectangles": [[0,0,2,2]]}, "robots": [[0.5,0.5]]})",
+       "duplicate key \"rectangles\""},
+      {"too_many", R"({"footprint": {"rectangles": [[0,0,1,1]]}, "robots": )" + many + "}",
+       "more than " + std::to_string(kMaxRobots) + " robots"},
+  };
+  for (const auto& c : cases) {
+    const std::string path = dir + "/" + c.name + ".json";
+    write_text(path, c.content);
+    const auto r = run_formbench("load --instance '" + path + "'");
+    EXPECT_EQ(r.exit_code, 2) << c.name << ": " << r.err;
+    EXPECT_NE(r.err.find(path + ": "), std::string::npos) << c.name << ": " << r.err;
+    EXPECT_NE(r.err.find(c.message), std::string::npos) << c.name << ": " << r.err;
+  }
+  // The same keys in different objects are no duplicates; a CoM in the hole of a ring (inside
+  // the hull) is a CoM the mass can have, and "n" that agrees is fine.
+  const std::string ok = dir + "/ok.json";
+  write_text(
+      ok,
+      R"({"footprint": {"polygon": {"outer": [[0,0],[3,0],[3,3],[0,3]], "holes": [[[1,1],[2,1],[2,2],[1,2]]]}}, "robots": [[0.5,0.5],[2.5,2.5]], "com": [1.5, 1.5], "n": 2})");
+  const auto r = run_formbench("load --instance '" + ok + "'");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+}
+
+TEST(ParseJsonText, RefusesDuplicateKeysAtAnyDepthAndKeepsDistinctObjectsApart) {
+  EXPECT_THROW_MSG(parse_json_text(R"({"a": 1, "a": 2})", "f.json"), InputError,
+                   "f.json: duplicate key \"a\"");
+  EXPECT_THROW_MSG(parse_json_text(R"([{"b": {"c": 1, "c": 1}}])", "f.json"), InputError,
+                   "duplicate key \"c\"");
+  const nlohmann::json j = parse_json_text(R"([{"a": 1}, {"a": 2, "b": {"a": 3}}])", "f.json");
+  EXPECT_EQ(j[1]["b"]["a"], 3);
+  EXPECT_THROW_MSG(parse_json_text("{", "f.json"), InputError, "f.json: malformed JSON");
 }
 
 }  // namespace

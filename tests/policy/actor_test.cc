@@ -149,5 +149,36 @@ TEST(Exporter, ExportsASyntheticBenchmarlCheckpointMadeWithTorch) {
       << bad.err;
 }
 
+// NaN or infinite weights went into the safetensors file (every action NaN at run time).
+TEST(Exporter, RefusesNanAndInfiniteWeights) {
+  const CommandResult probe = run_command_for_test("/usr/bin/python3 -c 'import torch'");
+  if (probe.exit_code != 0)
+    GTEST_SKIP() << "/usr/bin/python3 cannot import torch (install Debian's python3-torch): "
+                 << probe.err;
+  const std::string dir = ::testing::TempDir() + "policy_nan_export";
+  ASSERT_EQ(std::system(("rm -rf " + dir + " && mkdir -p " + dir).c_str()), 0);
+  const CommandResult made = run_command_for_test(
+      "/usr/bin/python3 -c \"import torch; torch.manual_seed(0); "
+      "m = torch.nn.Sequential(torch.nn.Linear(36, 16), torch.nn.Tanh(), torch.nn.Linear(16, 4)); "
+      "sd = m.state_dict(); sd['0.weight'][3, 5] = float('nan'); torch.save(sd, '" +
+      dir +
+      "/nan.pt'); sd['0.weight'][3, 5] = 0.0; sd['2.bias'][1] = float('inf'); "
+      "torch.save(sd, '" +
+      dir + "/inf.pt')\"");
+  ASSERT_EQ(made.exit_code, 0) << made.err;
+  for (const char* name : {"nan", "inf"}) {
+    const CommandResult r = run_command_for_test(
+        "/usr/bin/python3 " + std::string(FORMBENCH_SOURCE_DIR) + "/tools/export_policy.py " + dir +
+        "/" + name + ".pt --n-agents 3 --activation tanh --out " + dir + "/" + name +
+        ".safetensors");
+    EXPECT_EQ(r.exit_code, 2) << name << ": " << r.err;
+    EXPECT_NE(r.err.find(std::string(name) == "nan" ? "layer 0 weight has NaN or infinite values"
+                                                    : "layer 1 bias has NaN or infinite values"),
+              std::string::npos)
+        << r.err;
+    EXPECT_FALSE(std::ifstream(dir + "/" + name + ".safetensors").good());
+  }
+}
+
 }  // namespace
 }  // namespace formbench::policy

@@ -104,6 +104,19 @@ TEST(Safetensors, CorruptionsNameTheTensorAndTheProblem) {
       parse_safetensors(
           raw_file(R"({"w":{"dtype":"F32","shape":[-4],"data_offsets":[0,16]}})", data), "f"),
       InputError, "tensor 'w': negative dimension");
+  // 2^64 - 1 was reported as "negative dimension -1".
+  EXPECT_THROW_MSG(
+      parse_safetensors(
+          raw_file(R"({"w":{"dtype":"F32","shape":[18446744073709551615],"data_offsets":[0,16]}})",
+                   data),
+          "f"),
+      InputError, "tensor 'w': dimension 18446744073709551615 in shape is too large");
+  // Duplicate keys in the header (nlohmann kept the last one).
+  EXPECT_THROW_MSG(
+      parse_safetensors(
+          raw_file(R"({"w":{"dtype":"F32","shape":[4],"shape":[4],"data_offsets":[0,16]}})", data),
+          "f"),
+      InputError, "duplicate key \"shape\"");
   EXPECT_THROW_MSG(
       parse_safetensors(
           raw_file(R"({"w":{"dtype":"F32","shape":[4],"data_offsets":[16,0]}})", data), "f"),
@@ -142,6 +155,11 @@ TEST(PolicyFile, ShapeMustMatchTheObservationDimension) {
   f = small_policy_file(3, 36);
   f.metadata.erase("n_agents");
   EXPECT_THROW_MSG(policy_from_safetensors(f, "w"), InputError, "lacks 'n_agents'");
+  // Without activation metadata the file used to run silently as ReLU.
+  f = small_policy_file(3, 36);
+  f.metadata.erase("activation");
+  EXPECT_THROW_MSG(policy_from_safetensors(f, "w"), InputError,
+                   "w: __metadata__ lacks 'activation'");
 }
 
 TEST(PolicyFile, CliRejectsCorruptWeightsWithExitCode2) {

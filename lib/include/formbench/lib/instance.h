@@ -25,7 +25,12 @@ struct Instance {
 Instance parse_instance(const nlohmann::json& j, const std::string& source);
 // Reads, parses and validates an instance file.
 Instance read_instance(const std::string& path);
-// Reads a JSON file; throws InputError naming the file when unreadable or malformed.
+// Parses JSON text: lib's one JSON reading path. Throws InputError("<source>: <problem>") when
+// malformed, when a number is beyond double range, and when an object repeats a key (nlohmann
+// would keep the last one silently).
+nlohmann::json parse_json_text(const std::string& text, const std::string& source);
+// Reads a JSON file (read_input_file of io.h: size cap, regular files only) and parses it with
+// parse_json_text; throws InputError naming the file.
 nlohmann::json read_json_file(const std::string& path);
 
 nlohmann::json footprint_to_json(const Footprint& f);
