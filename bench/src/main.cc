@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
   cli::add_baseline_commands(app, &action);
   cli::add_policy_commands(app, &action);
   cli::add_bench_commands(app, &action);
+  cli::add_simulate_commands(app, &action);
   cli::check_unsigned_options(app);
   cli::check_output_options(app);
   // CLI11 reports a misspelt subcommand as "A subcommand is required": name it instead.
