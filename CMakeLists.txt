@@ -21,6 +21,23 @@ if(FORMBENCH_CCACHE AND FORMBENCH_CCACHE_PROGRAM AND NOT CMAKE_CXX_COMPILER_LAUN
   set(CMAKE_CXX_COMPILER_LAUNCHER ${FORMBENCH_CCACHE_PROGRAM})
 endif()
 
+# Sanitizer build (AddressSanitizer + UndefinedBehaviorSanitizer) of everything: formbench's
+# libraries, the binary, the tests. Any UB report aborts (-fno-sanitize-recover), so ctest sees a
+# failure. Build it in its own directory: `make test-asan` (build-asan/). FORMBENCH_FUZZ builds the
+# libFuzzer targets of fuzz/ (clang only; `scripts/fuzz.sh`, build-fuzz/).
+option(FORMBENCH_SANITIZE "Build with -fsanitize=address,undefined" OFF)
+option(FORMBENCH_FUZZ "Build the libFuzzer targets in fuzz/ (needs clang)" OFF)
+if(FORMBENCH_SANITIZE OR FORMBENCH_FUZZ)
+  set(FORMBENCH_SANITIZER_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=undefined
+    -fno-omit-frame-pointer)
+  # -g1: line tables only, so reports name file:line without the cost of full debug info.
+  add_compile_options(${FORMBENCH_SANITIZER_FLAGS} -g1)
+  add_link_options(${FORMBENCH_SANITIZER_FLAGS})
+endif()
+if(FORMBENCH_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
@@ -56,4 +73,8 @@ add_subdirectory(bench)
 if(FORMBENCH_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+
+if(FORMBENCH_FUZZ)
+  add_subdirectory(fuzz)
 endif()
