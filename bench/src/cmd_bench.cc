@@ -245,19 +245,6 @@ int run_study_command(bench::StudySettings settings, const StudyOpts& o) {
   return 0;
 }
 
-std::vector<Vec2> points_from_json(const json& a, const std::string& where) {
-  require(a.is_array(), where + ": expected an array of [x, y] points");
-  std::vector<Vec2> out;
-  for (const json& p : a) {
-    require(p.is_array() && p.size() == 2 && p[0].is_number() && p[1].is_number(),
-            where + ": expected [x, y] points");
-    const Vec2 v{p[0].get<double>(), p[1].get<double>()};
-    require(is_finite(v), where + ": non-finite coordinate");
-    out.push_back(v);
-  }
-  return out;
-}
-
 void add_render_commands(CLI::App& app, Action* action) {
   CLI::App* render =
       app.add_subcommand("render", "Figures as SVG: scene, formation, trajectory, run");
@@ -301,7 +288,7 @@ void add_render_commands(CLI::App& app, Action* action) {
       if (!o->targets.empty()) {
         const json j = read_json_file(o->targets);
         require(j.is_object() && j.contains("targets"), o->targets + ": no \"targets\" array");
-        targets = points_from_json(j["targets"], o->targets);
+        targets = bench::points_from_json(j["targets"], o->targets);
         require(targets.size() == inst.robots.size(),
                 o->targets + ": " + std::to_string(targets.size()) + " targets for " +
                     std::to_string(inst.robots.size()) + " robots");
@@ -326,11 +313,7 @@ void add_render_commands(CLI::App& app, Action* action) {
     cmd->add_option("--out", o->out, "SVG file")->required();
     on_run(cmd, action, [o]() {
       const Instance inst = read_instance(o->instance);
-      const json j = read_json_file(o->trajectory);
-      require(j.is_object() && j.contains("trajectories") && j["trajectories"].is_array(),
-              o->trajectory + ": no \"trajectories\" array");
-      std::vector<std::vector<Vec2>> paths;
-      for (const json& p : j["trajectories"]) paths.push_back(points_from_json(p, o->trajectory));
+      const std::vector<std::vector<Vec2>> paths = bench::read_trajectories(o->trajectory);
       Scene scene;
       scene.footprint = inst.footprint;
       scene.com = inst.com;

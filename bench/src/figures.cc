@@ -6,6 +6,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "formbench/lib/error.h"
+#include "formbench/lib/instance.h"
 #include "formbench/lib/svg.h"
 
 namespace formbench::bench {
@@ -89,6 +91,28 @@ std::string render_trajectory_svg(const Scene& scene,
   svg.cross(scene.com, 0.025, "#d62728", 2.5);
   svg.text_px(8, 18, title, 13);
   return svg.str();
+}
+
+std::vector<Vec2> points_from_json(const nlohmann::json& a, const std::string& where) {
+  require(a.is_array(), where + ": expected an array of [x, y] points");
+  std::vector<Vec2> out;
+  for (const nlohmann::json& p : a) {
+    require(p.is_array() && p.size() == 2 && p[0].is_number() && p[1].is_number(),
+            where + ": expected [x, y] points");
+    const Vec2 v{p[0].get<double>(), p[1].get<double>()};
+    require(is_finite(v), where + ": non-finite coordinate");
+    out.push_back(v);
+  }
+  return out;
+}
+
+std::vector<std::vector<Vec2>> read_trajectories(const std::string& path) {
+  const nlohmann::json j = read_json_file(path);
+  require(j.is_object() && j.contains("trajectories") && j["trajectories"].is_array(),
+          path + ": no \"trajectories\" array");
+  std::vector<std::vector<Vec2>> paths;
+  for (const nlohmann::json& p : j["trajectories"]) paths.push_back(points_from_json(p, path));
+  return paths;
 }
 
 }  // namespace formbench::bench

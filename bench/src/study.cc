@@ -414,6 +414,16 @@ RunRecord record_from_json(const json& j, const std::string& source) {
   return r;
 }
 
+RunRecord read_run_record(const std::string& path) {
+  json j;
+  try {
+    j = json::parse(read_text_file(path));
+  } catch (const json::parse_error& e) {
+    throw InputError(path + ": not valid JSON (" + std::string(e.what()) + ")");
+  }
+  return record_from_json(j, path);
+}
+
 json study_json(const StudySettings& settings, const std::vector<Method>& methods,
                 const Scorer& scorer) {
   json m = json::object();
@@ -436,13 +446,7 @@ std::vector<std::optional<RunRecord>> load_finished(const std::string& dir,
   for (std::size_t i = 0; i < runs.size(); ++i) {
     const std::string path = run_file(dir, runs[i].index);
     if (!file_exists(path)) continue;
-    json j;
-    try {
-      j = json::parse(read_text_file(path));
-    } catch (const json::parse_error& e) {
-      throw InputError(path + ": not valid JSON (" + std::string(e.what()) + ")");
-    }
-    RunRecord r = record_from_json(j, path);
+    RunRecord r = read_run_record(path);
     const RunSpec& s = runs[i];
     require(r.spec.index == s.index && r.spec.method == s.method && r.spec.env == s.env &&
                 r.spec.n == s.n && r.spec.run == s.run && r.spec.scene_seed == s.scene_seed &&

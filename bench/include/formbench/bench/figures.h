@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "formbench/lib/geometry.h"
 #include "formbench/lib/scene.h"
 
@@ -31,5 +33,12 @@ std::string render_formation_svg(const Footprint& footprint, Vec2 com,
 std::string render_trajectory_svg(const Scene& scene,
                                   const std::vector<std::vector<Vec2>>& trajectories,
                                   const std::string& title);
+
+// The input files of `formbench render` (checked here so the fuzz targets call what the CLI
+// calls). points_from_json: a JSON array of finite [x, y] pairs; InputError naming `where`.
+std::vector<Vec2> points_from_json(const nlohmann::json& a, const std::string& where);
+// A trajectory file {"trajectories": [[[x, y], ...], ...]} (one path per robot); InputError
+// naming path when unreadable or malformed.
+std::vector<std::vector<Vec2>> read_trajectories(const std::string& path);
 
 }  // namespace formbench::bench

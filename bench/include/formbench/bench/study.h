@@ -231,6 +231,8 @@ RunRecord run_one(const RunSpec& spec, const Method& method, const Scorer& score
 // round trip exactly; NaN is stored as null.
 nlohmann::json record_to_json(const RunRecord& r);
 RunRecord record_from_json(const nlohmann::json& j, const std::string& source);
+// Reads one per-run file (as --resume, merge and render run do); InputError naming path.
+RunRecord read_run_record(const std::string& path);
 
 // How to execute a study; none of these change a result.
 struct ExecutionOptions {
