@@ -1,6 +1,7 @@
 // Case files of `formbench simulate --case` (tests/policy/fixtures/vmas-reference/cases):
 // parse_vmas_case on the file's text, as the command calls it, then the seeded rollout it prints
-// (simulate_vmas_case with the case's physics, --vmas-cull for inputs of odd size) serialised to JSON.
+// (simulate_vmas_case with the case's physics, --vmas-cull for inputs of odd size) serialised to
+// JSON.
 #include "formbench/policy/vmas_case.h"
 #include "fuzz_common.h"
 

@@ -11,7 +11,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   formbench::fuzz::expect_clean([&] {
     const formbench::bench::Tolerances tol =
         formbench::bench::parse_tolerances(formbench::read_json_file(path), path);
-    const auto c = formbench::bench::compare_summaries(summary, "baseline", summary, "current", tol);
+    const auto c =
+        formbench::bench::compare_summaries(summary, "baseline", summary, "current", tol);
     formbench::bench::format_comparison(c, true);
     formbench::bench::comparison_json(c).dump();
   });

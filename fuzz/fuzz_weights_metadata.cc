@@ -50,8 +50,7 @@ std::map<std::string, fp::Tensor> tensors_for(const std::map<std::string, std::s
     if (md.count("hidden_sizes")) {
       const json h = json::parse(md.at("hidden_sizes"));
       hidden.clear();
-      for (const json& v : h)
-        hidden.push_back(v.is_number_integer() ? v.get<long>() : 1);
+      for (const json& v : h) hidden.push_back(v.is_number_integer() ? v.get<long>() : 1);
     }
   } catch (const std::exception&) {
     hidden = {8};
@@ -61,8 +60,7 @@ std::map<std::string, fp::Tensor> tensors_for(const std::map<std::string, std::s
   widths.push_back(4);
   long total = 0;
   for (std::size_t k = 0; k + 1 < widths.size(); ++k) {
-    if (widths[k] < 1 || widths[k] > 4096 || widths[k + 1] < 1 || widths[k + 1] > 4096)
-      return {};
+    if (widths[k] < 1 || widths[k] > 4096 || widths[k + 1] < 1 || widths[k + 1] > 4096) return {};
     total += widths[k] * widths[k + 1];
   }
   if (total > 200000 || widths.size() > 10) return {};
@@ -85,7 +83,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }
   if (!j.is_object()) return 0;
   fp::SafetensorsFile file;
-  for (const auto& [k, v] : j.items()) file.metadata[k] = v.is_string() ? v.get<std::string>() : v.dump();
+  for (const auto& [k, v] : j.items())
+    file.metadata[k] = v.is_string() ? v.get<std::string>() : v.dump();
   file.tensors = tensors_for(file.metadata);
   const std::string bytes = fp::serialize_safetensors(file);
   const std::string path = formbench::fuzz::write_input(

@@ -2,7 +2,7 @@
 """Writes the seed corpus of the fuzz targets into fuzz/corpus/TARGET/ (run from the repository
 root: /usr/bin/python3 fuzz/make_corpus.py). Seeds are valid files taken from the repository
 (results/, tests/policy/fixtures/, bench/ci/) or written here in the same formats, plus a few
-edge cases; findings of scripts/fuzz.sh are added by hand as fuzz/corpus/TARGET/crash-*.
+edge cases; findings of scripts/fuzz.sh are added by hand as fuzz/corpus/TARGET/finding-*.
 Files already there are kept. Standard library only.
 
 The run_record seeds are run files of two small studies (not written by this script):
