@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <cstdint>
 #include <set>
 
 #include "formbench/lib/error.h"
@@ -32,8 +33,13 @@ Tolerance parse_tolerance(const json& j, const Tolerance& fallback, const std::s
 std::string cell_key(const json& m, const std::string& source) {
   require(m.is_object(), source + ": a \"metrics\" entry is not an object");
   try {
+    // n must be an integer: get<int>() casts a float (undefined behaviour for 1e300; 3.7 would
+    // have named the cell N=3).
+    const json& n = m.at("n");
+    require(n.is_number_integer() && n.get<std::int64_t>() >= 0 && n.get<std::int64_t>() <= 1000000,
+            source + ": a \"metrics\" entry has n " + n.dump() + " (expected a team size)");
     return fmt::format("{}/{}/N={}", m.at("method").get<std::string>(),
-                       m.at("env").get<std::string>(), m.at("n").get<int>());
+                       m.at("env").get<std::string>(), n.get<std::int64_t>());
   } catch (const json::exception&) {
     throw InputError(source + ": a \"metrics\" entry lacks method, env or n");
   }

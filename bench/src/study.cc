@@ -7,6 +7,7 @@
 #include <exception>
 #include <filesystem>
 #include <iostream>
+#include <limits>
 #include <mutex>
 #include <set>
 #include <thread>
@@ -14,6 +15,7 @@
 #include "formbench/bench/report.h"
 #include "formbench/bench/version.h"
 #include "formbench/lib/error.h"
+#include "formbench/lib/instance.h"
 #include "formbench/lib/load_model.h"
 #include "formbench/lib/random.h"
 #include "store.h"
@@ -43,6 +45,28 @@ json vec_json(const std::vector<Vec2>& v) {
 
 double num_or_nan(const json& j) {
   return j.is_null() ? std::numeric_limits<double>::quiet_NaN() : j.get<double>();
+}
+
+// An integer field of type T. nlohmann's get<T>() casts a JSON float to T (undefined behaviour
+// when it is out of T's range, e.g. 1e300) and wraps integers outside T's range, so the type
+// and the range are checked first.
+template <class T>
+T integer(const json& v, const std::string& what) {
+  require(v.is_number_integer(), "\"" + what + "\" must be an integer");
+  const bool fits =
+      v.is_number_unsigned()
+          ? v.get<std::uint64_t>() <= static_cast<std::uint64_t>(std::numeric_limits<T>::max())
+          : v.get<std::int64_t>() >= static_cast<std::int64_t>(std::numeric_limits<T>::min()) &&
+                (v.get<std::int64_t>() < 0 ||
+                 static_cast<std::uint64_t>(v.get<std::int64_t>()) <=
+                     static_cast<std::uint64_t>(std::numeric_limits<T>::max()));
+  require(fits, "\"" + what + "\" is out of range (" + v.dump() + ")");
+  return v.get<T>();
+}
+
+template <class T>
+T integer_at(const json& j, const char* key) {
+  return integer<T>(j.at(key), key);
 }
 
 std::vector<Vec2> vec_from_json(const json& a) {
@@ -115,6 +139,12 @@ void validate(const StudySettings& s) {
   require(s.max_steps >= 1, "--max-steps must be at least 1");
   require(s.shard.count >= 1 && s.shard.index >= 0 && s.shard.index < s.shard.count,
           "invalid shard");
+  // Every planned run is held in memory (the plan, then its records): 200 team sizes of 10^6 runs
+  // each asked for 2e8 of them and ended in std::bad_alloc.
+  const double total = static_cast<double>(s.methods.size()) * static_cast<double>(s.ns.size()) *
+                       static_cast<double>(s.envs.size()) * static_cast<double>(s.runs);
+  require(total <= 1e6, "the study plans " + std::to_string(static_cast<long long>(total)) +
+                            " runs (methods x N x environments x --runs); at most 1000000");
   std::set<std::string> methods(s.methods.begin(), s.methods.end());
   require(methods.size() == s.methods.size(), "a method is listed twice");
   std::set<int> ns(s.ns.begin(), s.ns.end());
@@ -149,12 +179,13 @@ StudySettings settings_from_json(const json& j, const std::string& source) {
     require(kind == "table3" || kind == "table4", "unknown study kind '" + kind + "'");
     s.kind = kind == "table3" ? StudyKind::kTable3 : StudyKind::kTable4;
     s.methods = j.at("methods").get<std::vector<std::string>>();
-    s.ns = j.at("n").get<std::vector<int>>();
+    s.ns.clear();
+    for (const json& n : j.at("n")) s.ns.push_back(integer<int>(n, "n"));
     s.envs.clear();
     for (const json& e : j.at("envs")) s.envs.push_back(parse_env(e.get<std::string>()));
-    s.runs = j.at("runs").get<int>();
-    s.seed = j.at("seed").get<std::uint64_t>();
-    s.max_steps = j.at("max_steps").get<int>();
+    s.runs = integer_at<int>(j, "runs");
+    s.seed = integer_at<std::uint64_t>(j, "seed");
+    s.max_steps = integer_at<int>(j, "max_steps");
     s.shard = parse_shard(j.at("shard").get<std::string>());
     validate(s);
   } catch (const InputError& e) {
@@ -378,15 +409,15 @@ json record_to_json(const RunRecord& r) {
 RunRecord record_from_json(const json& j, const std::string& source) {
   RunRecord r;
   try {
-    r.spec.index = j.at("index").get<std::size_t>();
+    r.spec.index = integer_at<std::size_t>(j, "index");
     r.spec.method = j.at("method").get<std::string>();
     r.spec.env = parse_env(j.at("env").get<std::string>());
-    r.spec.n = j.at("n").get<int>();
-    r.spec.run = j.at("run").get<int>();
-    r.spec.scene_seed = j.at("scene_seed").get<std::uint64_t>();
-    r.spec.method_seed = j.at("method_seed").get<std::uint64_t>();
-    r.spec.max_steps = j.at("max_steps").get<int>();
-    r.num_inside = j.at("num_inside").get<int>();
+    r.spec.n = integer_at<int>(j, "n");
+    r.spec.run = integer_at<int>(j, "run");
+    r.spec.scene_seed = integer_at<std::uint64_t>(j, "scene_seed");
+    r.spec.method_seed = integer_at<std::uint64_t>(j, "method_seed");
+    r.spec.max_steps = integer_at<int>(j, "max_steps");
+    r.num_inside = integer_at<int>(j, "num_inside");
     r.all_inside = j.at("all_inside").get<bool>();
     r.success = j.at("success").get<bool>();
     r.strict_success = j.at("strict_success").get<bool>();
@@ -394,8 +425,8 @@ RunRecord record_from_json(const json& j, const std::string& source) {
     r.tau_s = j.at("tau_s").get<double>();
     r.max_load_diff = j.at("max_load_diff").get<double>();
     r.rollout = j.at("rollout").get<bool>();
-    if (!j.at("success_step").is_null()) r.success_step = j.at("success_step").get<int>();
-    r.steps = j.at("steps").get<int>();
+    if (!j.at("success_step").is_null()) r.success_step = integer_at<int>(j, "success_step");
+    r.steps = integer_at<int>(j, "steps");
     const json& s = j.at("score");
     r.score.status = s.at("status").get<std::string>();
     r.score.l1_cost = num_or_nan(s.at("l1_cost"));
@@ -415,13 +446,9 @@ RunRecord record_from_json(const json& j, const std::string& source) {
 }
 
 RunRecord read_run_record(const std::string& path) {
-  json j;
-  try {
-    j = json::parse(read_text_file(path));
-  } catch (const json::parse_error& e) {
-    throw InputError(path + ": not valid JSON (" + std::string(e.what()) + ")");
-  }
-  return record_from_json(j, path);
+  // read_json_file: a number beyond double range (1e999) is an InputError too; json::parse
+  // throws out_of_range for it, which escaped as an internal error.
+  return record_from_json(read_json_file(path), path);
 }
 
 json study_json(const StudySettings& settings, const std::vector<Method>& methods,
@@ -498,12 +525,7 @@ StudyResult run_study(const StudySettings& settings, const MethodRegistry& regis
     require(options.resume, dir +
                                 ": already holds a study; pass --resume to continue it or "
                                 "choose another --out");
-    json stored;
-    try {
-      stored = json::parse(read_text_file(study_path));
-    } catch (const json::parse_error&) {
-      throw InputError(study_path + ": not valid JSON");
-    }
+    const json stored = read_json_file(study_path);
     const std::string diff =
         first_difference(comparable_part(stored, false), comparable_part(study, false), "");
     require(diff.empty(), study_path + ": --resume with different settings (" + diff +
@@ -594,11 +616,7 @@ StoredStudy read_study_dir(const std::string& dir) {
   const std::string path = join_path(dir, "study.json");
   require(file_exists(path), dir + ": no study.json (not a formbench study directory)");
   StoredStudy s;
-  try {
-    s.study = json::parse(read_text_file(path));
-  } catch (const json::parse_error&) {
-    throw InputError(path + ": not valid JSON");
-  }
+  s.study = read_json_file(path);
   require(s.study.is_object() && s.study.contains("settings"), path + ": no \"settings\" object");
   s.settings = settings_from_json(s.study.at("settings"), path);
   const std::vector<RunSpec> runs = shard_runs(plan_study(s.settings), s.settings.shard);

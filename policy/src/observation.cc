@@ -171,8 +171,9 @@ ObservationLayout ObservationLayout::from_json(const nlohmann::json& j, const st
     if (rays) {
       f.range = f.kind == ObsField::Kind::kLidar ? 0.35 : 1.4;
       if (e.contains("rays")) {
-        require(e["rays"].is_number_integer() && e["rays"].get<int>() >= 1 &&
-                    e["rays"].get<int>() <= 4096,
+        // Compared as int64: get<int>() wraps 2^32 + 12 to 12.
+        require(e["rays"].is_number_integer() && e["rays"].get<std::int64_t>() >= 1 &&
+                    e["rays"].get<std::int64_t>() <= 4096,
                 where + ": rays of '" + name + "' must be an integer in [1, 4096]");
         f.rays = e["rays"].get<int>();
       }

@@ -1,6 +1,7 @@
 #include "formbench/policy/policy_file.h"
 
 #include <cmath>
+#include <limits>
 
 #include "formbench/lib/error.h"
 
@@ -121,7 +122,10 @@ LoadedPolicy policy_from_safetensors(const SafetensorsFile& file, const std::str
     require(h.is_array(), source + ": __metadata__ hidden_sizes is not a JSON array");
     std::vector<int> hs;
     for (const auto& v : h) {
-      require(v.is_number_integer(), source + ": __metadata__ hidden_sizes holds a non-integer");
+      // In int range first: get<int>() wraps 2^32 + 16 to 16, which matched a 16-wide layer.
+      require(v.is_number_integer() && v.get<std::int64_t>() >= 0 &&
+                  v.get<std::int64_t>() <= std::numeric_limits<int>::max(),
+              source + ": __metadata__ hidden_sizes holds a non-integer or out-of-range entry");
       hs.push_back(v.get<int>());
     }
     require(hs == p.meta.hidden_sizes, source + ": __metadata__ hidden_sizes " + h.dump() +

@@ -101,6 +101,19 @@ TEST(Compare, MalformedInputsThrowInputErrorNamingTheSource) {
   }
 }
 
+// An input of fuzz/fuzz_summary: a metrics entry's n was cast with get<int>() (undefined behaviour
+// for 1e300; 3.7 named the cell N=3 and compared it with the real N=3 cell).
+TEST(Compare, ANonIntegerTeamSizeIsRefused) {
+  for (const json& bad : {json(3.7), json(1e300), json(-1), json("3")}) {
+    json cur = summary(0.2, 0.9);
+    cur["metrics"][0]["n"] = bad;
+    EXPECT_THROW(compare_summaries(summary(0.2, 0.9), "a", cur, "cur.json", {}), InputError)
+        << bad.dump();
+    EXPECT_THROW(compare_summaries(cur, "base.json", summary(0.2, 0.9), "b", {}), InputError)
+        << bad.dump();
+  }
+}
+
 TEST(Compare, ToleranceFileParsing) {
   const Tolerances t = parse_tolerances(
       json::parse(R"({"default": {"rel": 0.01}, "metrics": {"l1_mean": {"abs": 0.1}}})"), "t");

@@ -3,6 +3,8 @@
 #include "formbench/bench/study.h"
 
 #include <filesystem>
+#include <fstream>
+#include <functional>
 #include <set>
 
 #include <gtest/gtest.h>
@@ -12,6 +14,7 @@
 #include "formbench/lib/load_model.h"
 #include "formbench/lib/random.h"
 #include "tests/bench/test_helpers.h"
+#include "tests/test_util.h"
 
 namespace formbench::bench {
 namespace {
@@ -274,6 +277,14 @@ TEST(StudySettingsJson, RoundTripAndValidation) {
   bad = s;
   bad.envs = {Env::kE1};
   EXPECT_THROW(validate(bad), InputError);  // table4 is the rectangle-union environment
+  // A plan beyond 10^6 runs is refused before it is built (200 N x 10^6 runs was bad_alloc).
+  bad = s;
+  bad.ns.clear();
+  for (int n = 1; n <= 200; ++n) bad.ns.push_back(n);
+  bad.runs = 1000000;
+  EXPECT_THROW_MSG(validate(bad), InputError, "the study plans 200000000 runs");
+  bad.runs = 5000;  // 200 x 5000 = 10^6: allowed
+  EXPECT_NO_THROW(validate(bad));
 }
 
 TEST(StudyRun, Table3RequiresRollouts) {
@@ -291,7 +302,6 @@ TEST(StudyRun, Table3RequiresRollouts) {
   EXPECT_TRUE(r.complete);
   for (const RunRecord& x : r.records) EXPECT_TRUE(x.rollout);
 }
-
 }  // namespace
 }  // namespace formbench::bench
 
@@ -373,7 +383,6 @@ TEST(StudyRun, Table3AggregatesRolloutsAndKeepsRunZeroTrajectories) {
   EXPECT_TRUE(sum["metrics"][0].contains("sr"));
   EXPECT_TRUE(sum["metrics"][0].contains("mes"));
 }
-
 }  // namespace
 }  // namespace formbench::bench
 
@@ -399,6 +408,51 @@ TEST(StudyRun, ResumeRefusesACorruptOrForeignRunFile) {
   std::ofstream(f, std::ios::binary | std::ios::trunc)
       << read_file(ex.out_dir + "/runs/00000004.json");
   EXPECT_THROW(run_study(s, builtin_registry(), unscored_scorer(), ex), InputError);
+}
+// Inputs of fuzz/fuzz_study and fuzz/fuzz_run_record: a number beyond double range in study.json
+// or a run file escaped as an internal error (nlohmann's out_of_range, exit 3), and a float
+// where an integer belongs was cast (undefined behaviour for 1e300, silently truncated for 2.5).
+TEST(StudyFiles, OutOfRangeAndNonIntegerNumbersAreInputErrors) {
+  const std::string dir = fresh_test_dir();
+  ExecutionOptions ex;
+  ex.out_dir = dir;
+  ASSERT_TRUE(
+      run_study(small_table4({"start"}), builtin_registry(), unscored_scorer(), ex).complete);
+  const nlohmann::json study = nlohmann::json::parse(read_file(dir + "/study.json"));
+  const nlohmann::json run = nlohmann::json::parse(read_file(dir + "/runs/00000000.json"));
+  // The file's JSON with one value replaced by raw text.
+  const auto with = [](nlohmann::json& j, nlohmann::json* slot_in_copy, const std::string& raw) {
+    *slot_in_copy = "@@";
+    std::string text = j.dump();
+    return text.replace(text.find("\"@@\""), 4, raw);
+  };
+  const auto expect_refused = [](const std::function<void()>& f, const std::string& file,
+                                 const std::string& what) {
+    try {
+      f();
+      ADD_FAILURE() << what << " was accepted";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(file), std::string::npos) << e.what();
+    }
+  };
+  for (const std::string& bad : {"1e999", "1e300", "6.5", "-1e300"}) {
+    nlohmann::json j = study;
+    std::ofstream(dir + "/study.json", std::ios::trunc) << with(j, &j["settings"]["runs"], bad);
+    expect_refused([&] { read_study_dir(dir); }, "study.json", "study runs " + bad);
+  }
+  std::ofstream(dir + "/study.json", std::ios::trunc) << study.dump(2);
+  EXPECT_NO_THROW(read_study_dir(dir));
+  for (const char* key : {"n", "run", "steps", "num_inside", "index", "scene_seed"}) {
+    for (const std::string& bad : {"1e999", "1e300", "2.5", "-1"}) {
+      // -1 is out of range for the unsigned index and seed only (the others are ints).
+      const bool unsigned_key = std::string(key) == "index" || std::string(key) == "scene_seed";
+      if (bad == "-1" && !unsigned_key) continue;
+      nlohmann::json j = run;
+      const std::string path = dir + "/runs/00000000.json";
+      std::ofstream(path, std::ios::trunc) << with(j, &j[key], bad);
+      expect_refused([&] { read_run_record(path); }, "00000000.json", std::string(key) + " " + bad);
+    }
+  }
 }
 
 }  // namespace

@@ -124,6 +124,11 @@ TEST(Observation, LayoutFromMetadataReordersAndExtends) {
   EXPECT_THROW(ObservationLayout::from_json(
                    nlohmann::json::parse(R"({"fields": [{"field": "lidar", "rays": 0}]})"), "m"),
                InputError);
+  // 2^32 + 12 rays was read as 12 (get<int> wraps) and accepted.
+  EXPECT_THROW(
+      ObservationLayout::from_json(
+          nlohmann::json::parse(R"({"fields": [{"field": "lidar", "rays": 4294967308}]})"), "m"),
+      InputError);
   Scene s;
   s.n = 2;
   s.agent_radius = 0.05;

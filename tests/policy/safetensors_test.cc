@@ -134,6 +134,11 @@ TEST(PolicyFile, ShapeMustMatchTheObservationDimension) {
   f = small_policy_file(3, 36);
   f.metadata["hidden_sizes"] = "[5]";
   EXPECT_THROW_MSG(policy_from_safetensors(f, "w"), InputError, "hidden_sizes [5] does not match");
+  // 2^32 + 3 was read as 3 (get<int> wraps) and
+  // matched the 3-wide layer.
+  f.metadata["hidden_sizes"] = "[4294967299]";
+  EXPECT_THROW_MSG(policy_from_safetensors(f, "w"), InputError,
+                   "hidden_sizes holds a non-integer or out-of-range entry");
   // An action range so large that the float actions overflow (they printed as null).
   f = small_policy_file(3, 36);
   f.metadata["u_range"] = "1e300";
