@@ -21,7 +21,9 @@ namespace formbench::fuzz {
 // A scratch directory for the target's input files: $FORMBENCH_FUZZ_TMP, else /dev/shm (no disk
 // traffic for a million executions), else $TMPDIR or /tmp; one subdirectory per process.
 inline const std::string& scratch_dir() {
-  static const std::string dir = [] {
+  // Allocated once and never freed: a static std::string whose initialiser registered the atexit
+  // cleanup is destroyed before that cleanup runs (a heap-use-after-free ASan reported).
+  static const std::string& dir = *[] {
     std::string base;
     if (const char* e = std::getenv("FORMBENCH_FUZZ_TMP")) base = e;
     if (base.empty() && access("/dev/shm", W_OK) == 0) base = "/dev/shm";
@@ -29,14 +31,17 @@ inline const std::string& scratch_dir() {
       const char* t = std::getenv("TMPDIR");
       base = t && *t ? t : "/tmp";
     }
-    const std::string d = base + "/formbench-fuzz-" + std::to_string(getpid());
-    std::filesystem::create_directories(d);
-    std::atexit([] {
-      std::error_code ec;
-      std::filesystem::remove_all(scratch_dir(), ec);
-    });
+    auto* d = new std::string(base + "/formbench-fuzz-" + std::to_string(getpid()));
+    std::filesystem::create_directories(*d);
     return d;
   }();
+  static const bool cleanup_registered = [] {
+    return std::atexit([] {
+             std::error_code ec;
+             std::filesystem::remove_all(scratch_dir(), ec);
+           }) == 0;
+  }();
+  (void)cleanup_registered;
   return dir;
 }
 

@@ -6,7 +6,7 @@
 # A summary line per target (executions, crashes, cov/ft of libFuzzer's final stats, corpus) is
 # written to SUMMARY (default build-fuzz/fuzz-summary.txt); full logs in build-fuzz/logs/.
 #
-#   scripts/fuzz.sh [--runs N] [--jobs J] [--replay] [--summary FILE] [TARGET...]
+#   scripts/fuzz.sh [--runs N] [--jobs J] [--replay] [--no-build] [--summary FILE] [TARGET...]
 #
 # --replay runs each target once over its committed corpus only (what .ci/run does: seconds).
 # --jobs J runs J targets at a time (default 1; the machine is shared). Everything runs under
@@ -17,6 +17,7 @@ cd "$(dirname "$0")/.."
 RUNS=1000000
 JOBS=1
 REPLAY=0
+BUILD_FIRST=1
 BUILD=${FUZZ_BUILD:-build-fuzz}
 SUMMARY=""
 TARGETS=()
@@ -25,6 +26,7 @@ while [ $# -gt 0 ]; do
     --runs) RUNS=$2; shift 2 ;;
     --jobs) JOBS=$2; shift 2 ;;
     --replay) REPLAY=1; shift ;;
+    --no-build) BUILD_FIRST=0; shift ;;
     --summary) SUMMARY=$2; shift 2 ;;
     -h|--help) sed -n '2,14p' "$0"; exit 0 ;;
     -*) echo "fuzz.sh: unknown option $1" >&2; exit 2 ;;
@@ -53,7 +55,7 @@ if [ ! -f "$BUILD/CMakeCache.txt" ]; then
 fi
 bins=()
 for t in "${TARGETS[@]}"; do bins+=("fuzz_$t"); done
-nice -n 10 cmake --build "$BUILD" -j 2 --target "${bins[@]}"
+[ "$BUILD_FIRST" = 0 ] || nice -n 10 cmake --build "$BUILD" -j 2 --target "${bins[@]}"
 
 . scripts/sanitizer_env.sh
 # libFuzzer reports leaks itself (-detect_leaks=1); the deadly-signal handler must see aborts.
