@@ -6,8 +6,11 @@
 # A summary line per target (executions, crashes, cov/ft of libFuzzer's final stats, corpus) is
 # written to SUMMARY (default build-fuzz/fuzz-summary.txt); full logs in build-fuzz/logs/.
 #
-#   scripts/fuzz.sh [--runs N] [--jobs J] [--replay] [--no-build] [--summary FILE] [TARGET...]
+#   scripts/fuzz.sh [--runs N] [--max-time S] [--jobs J] [--replay] [--no-build] [--summary FILE]
+#                   [TARGET...]
 #
+# --max-time S stops each target after S seconds even when RUNS is not reached (then it counts
+# as failed to reach RUNS in the exit status; the summary shows how far it got).
 # --replay runs each target once over its committed corpus only (what .ci/run does: seconds).
 # --jobs J runs J targets at a time (default 1; the machine is shared). Everything runs under
 # nice -n 10. The exit status is 1 when any target crashed or failed to reach RUNS.
@@ -18,6 +21,7 @@ RUNS=1000000
 JOBS=1
 REPLAY=0
 BUILD_FIRST=1
+MAX_TIME=0
 BUILD=${FUZZ_BUILD:-build-fuzz}
 SUMMARY=""
 TARGETS=()
@@ -27,6 +31,7 @@ while [ $# -gt 0 ]; do
     --jobs) JOBS=$2; shift 2 ;;
     --replay) REPLAY=1; shift ;;
     --no-build) BUILD_FIRST=0; shift ;;
+    --max-time) MAX_TIME=$2; shift 2 ;;
     --summary) SUMMARY=$2; shift 2 ;;
     -h|--help) sed -n '2,14p' "$0"; exit 0 ;;
     -*) echo "fuzz.sh: unknown option $1" >&2; exit 2 ;;
@@ -76,7 +81,7 @@ run_one() {
     # -runs counts executions after the corpus is loaded; -timeout: an input slower than 10 s is
     # a finding (a hang); -rss_limit_mb: one input using more than 2 GB is one too.
     nice -n 10 "$bin" -runs="$RUNS" -max_len="$(max_len "$t")" -timeout=10 -rss_limit_mb=2048 \
-      -print_final_stats=1 "${dict[@]}" -artifact_prefix="$BUILD/artifacts/$t/" \
+      -max_total_time="$MAX_TIME" -print_final_stats=1 "${dict[@]}" -artifact_prefix="$BUILD/artifacts/$t/" \
       "$BUILD/corpus/$t" "$seeds" >"$log" 2>&1 || status=$?
   fi
   local execs cov ft crashes corpus
