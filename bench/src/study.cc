@@ -140,7 +140,7 @@ void validate(const StudySettings& s) {
   require(s.shard.count >= 1 && s.shard.index >= 0 && s.shard.index < s.shard.count,
           "invalid shard");
   // Every planned run is held in memory (the plan, then its records): 200 team sizes of 10^6 runs
-  // each asked for 2e8 of them and ended in std::bad_alloc.
+  // each would plan 2e8 of them (tens of GB) before anything ran.
   const double total = static_cast<double>(s.methods.size()) * static_cast<double>(s.ns.size()) *
                        static_cast<double>(s.envs.size()) * static_cast<double>(s.runs);
   require(total <= 1e6, "the study plans " + std::to_string(static_cast<long long>(total)) +

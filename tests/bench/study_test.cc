@@ -277,7 +277,7 @@ TEST(StudySettingsJson, RoundTripAndValidation) {
   bad = s;
   bad.envs = {Env::kE1};
   EXPECT_THROW(validate(bad), InputError);  // table4 is the rectangle-union environment
-  // A plan beyond 10^6 runs is refused before it is built (200 N x 10^6 runs was bad_alloc).
+  // A plan beyond 10^6 runs is refused before it is built (200 N x 10^6 runs: 2e8 specs).
   bad = s;
   bad.ns.clear();
   for (int n = 1; n <= 200; ++n) bad.ns.push_back(n);
