@@ -38,6 +38,7 @@ add_executable(formbench
   src/cmd_optimal.cc
   src/cmd_formation.cc
   src/cmd_policy.cc
+  src/cmd_train.cc
   src/cmd_bench.cc
 )
 target_include_directories(formbench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)

@@ -14,6 +14,8 @@ add_library(formbench_policy
   src/episode.cc
   src/scripted.cc
   src/tune.cc
+  src/ppo.cc
+  src/train.cc
 )
 add_library(formbench::policy ALIAS formbench_policy)
 target_include_directories(formbench_policy PUBLIC
@@ -21,7 +23,7 @@ target_include_directories(formbench_policy PUBLIC
 target_compile_features(formbench_policy PUBLIC cxx_std_17)
 pkg_check_modules(NLOPT REQUIRED IMPORTED_TARGET nlopt)
 target_link_libraries(formbench_policy PUBLIC formbench::lib Threads::Threads
-  PRIVATE PkgConfig::NLOPT formbench_warnings)
+  PRIVATE PkgConfig::NLOPT fmt::fmt formbench_warnings)
 # Only actor.cc touches float32 Eigen; it alone is built for the host's SIMD width. Pinning
 # EIGEN_MAX_ALIGN_BYTES to 16 keeps its heap-alignment convention identical to the other
 # translation units (which are built for the baseline x86-64 ISA), so no ODR-visible Eigen
@@ -31,7 +33,7 @@ if(FORMBENCH_POLICY_NATIVE)
   include(CheckCXXCompilerFlag)
   check_cxx_compiler_flag(-march=native FORMBENCH_HAS_MARCH_NATIVE)
   if(FORMBENCH_HAS_MARCH_NATIVE)
-    set_source_files_properties(src/actor.cc PROPERTIES
+    set_source_files_properties(src/actor.cc src/ppo.cc PROPERTIES
       COMPILE_OPTIONS "-march=native;-Wno-maybe-uninitialized" COMPILE_DEFINITIONS "EIGEN_MAX_ALIGN_BYTES=16")
   endif()
 endif()

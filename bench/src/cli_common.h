@@ -40,5 +40,6 @@ void add_milp_commands(CLI::App& app, Action* action);      // optimal
 void add_baseline_commands(CLI::App& app, Action* action);  // formation
 void add_policy_commands(CLI::App& app, Action* action);    // act, eval, tune
 void add_bench_commands(CLI::App& app, Action* action);  // table3, table4, render, compare, merge
+void add_train_commands(CLI::App& app, Action* action);  // train
 
 }  // namespace formbench::cli

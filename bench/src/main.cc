@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
   cli::add_baseline_commands(app, &action);
   cli::add_policy_commands(app, &action);
   cli::add_bench_commands(app, &action);
+  cli::add_train_commands(app, &action);
   cli::check_unsigned_options(app);
   try {
     app.parse(argc, argv);

@@ -72,6 +72,31 @@ struct Slot {
 
 }  // namespace
 
+StepRewards step_rewards(const World& w, const LoadResult& loads, const RewardSettings& rw,
+                         std::vector<double>& prev_distance) {
+  const Scene& sc = w.scene();
+  const int n = w.num_agents();
+  const std::vector<Vec2> pos = w.positions();
+  const std::vector<bool> colliding = w.colliding();
+  StepRewards r;
+  r.pos.resize(static_cast<size_t>(n));
+  r.collide.assign(static_cast<size_t>(n), 0.0);
+  for (int i = 0; i < n; ++i) {
+    const size_t k = static_cast<size_t>(i);
+    const double d_now = sc.footprint.distance(pos[k]);
+    // R_pos: R_in inside, else alpha_p times the progress toward the footprint (SPEC §5).
+    r.pos[k] = loads.inside[k] ? rw.r_in : rw.alpha_p * (prev_distance[k] - d_now);
+    prev_distance[k] = d_now;
+    if (colliding[k]) {
+      r.collide[k] = rw.r_collide;
+      ++r.in_contact;
+    }
+  }
+  r.load_share = loads.s_load;
+  r.success = loads.success ? rw.r_success : 0.0;
+  return r;
+}
+
 std::vector<EpisodeResult> run_episodes(const std::vector<Scene>& scenes, Controller& controller,
                                         const EpisodeSettings& settings) {
   if (scenes.empty()) return {};
@@ -126,21 +151,15 @@ std::vector<EpisodeResult> run_episodes(const std::vector<Scene>& scenes, Contro
       s.world->step(act);
       const std::vector<Vec2> pos = s.world->positions();
       s.loads = evaluate_loads(sc.footprint, sc.com, pos, settings.loads);
-      const std::vector<bool> colliding = s.world->colliding();
+      const StepRewards sr = step_rewards(*s.world, s.loads, rw, s.prev_distance);
       double reward = 0;
-      int in_contact = 0;
+      const int in_contact = sr.in_contact;
       for (int i = 0; i < n; ++i) {
         const size_t k = static_cast<size_t>(i);
-        const double d_now = sc.footprint.distance(pos[k]);
-        // R_pos: R_in inside, else alpha_p times the progress toward the footprint (SPEC §5).
-        reward += s.loads.inside[k] ? rw.r_in : rw.alpha_p * (s.prev_distance[k] - d_now);
-        s.prev_distance[k] = d_now;
-        if (colliding[k]) {
-          reward += rw.r_collide;
-          ++in_contact;
-        }
-        reward += s.loads.s_load;
-        if (s.loads.success) reward += rw.r_success;
+        reward += sr.pos[k];
+        reward += sr.collide[k];
+        reward += sr.load_share;
+        reward += sr.success;
       }
       EpisodeResult& res = s.result;
       res.mean_return += reward / n;

@@ -7,3 +7,8 @@ formbench_add_test(policy_tests
   observation_test.cc
   episode_test.cc
   LIBS formbench::policy)
+# MAPPO training: PyTorch-parity fixtures (tests/policy/fixtures/make_ppo_fixtures.py), GAE, Adam,
+# determinism, --resume, the two-update smoke training.
+formbench_add_test(policy_train_tests
+  train_test.cc
+  LIBS formbench::policy)

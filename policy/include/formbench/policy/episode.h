@@ -80,6 +80,20 @@ struct EpisodeSettings {
       25;  // episodes stepped together per worker; fixed so results never depend on --jobs
 };
 
+// The reward terms of one step (paper Eq. 20-23 with SPEC §5's sign for R_pos), shared by
+// run_episodes and training: per agent R_pos (R_in inside, else alpha_p (d_prev - d_now)) and
+// R_collide (r_collide when touching an agent or obstacle, else 0); team-wide R_loadShare =
+// S_load and R_success (r_success while success holds). An agent's reward is
+// pos[i] + collide[i] + load_share + success. prev_distance (the agents' footprint distances
+// after the previous step) is updated.
+struct StepRewards {
+  std::vector<double> pos, collide;
+  double load_share = 0, success = 0;
+  int in_contact = 0;
+};
+StepRewards step_rewards(const World& w, const LoadResult& loads, const RewardSettings& rw,
+                         std::vector<double>& prev_distance);
+
 // One rolled-out episode. Rewards follow paper Eq. 20-23 with SPEC §5's sign for R_pos.
 struct EpisodeResult {
   std::uint64_t seed = 0;      // scene seed
