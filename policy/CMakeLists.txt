@@ -16,6 +16,7 @@ add_library(formbench_policy
   src/tune.cc
   src/ppo.cc
   src/train.cc
+  src/vmas_case.cc
 )
 add_library(formbench::policy ALIAS formbench_policy)
 target_include_directories(formbench_policy PUBLIC
