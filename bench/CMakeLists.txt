@@ -40,6 +40,7 @@ add_executable(formbench
   src/cmd_bench_milp.cc
   src/cmd_formation.cc
   src/cmd_policy.cc
+  src/cmd_train.cc
   src/cmd_bench.cc
   src/cmd_scenes.cc
   src/cmd_simulate.cc

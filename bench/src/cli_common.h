@@ -51,6 +51,7 @@ void add_milp_commands(CLI::App& app, Action* action);      // optimal
 void add_baseline_commands(CLI::App& app, Action* action);  // formation
 void add_policy_commands(CLI::App& app, Action* action);    // act, eval, tune
 void add_bench_commands(CLI::App& app, Action* action);  // table3, table4, render, compare, merge
+void add_train_commands(CLI::App& app, Action* action);  // train
 void add_simulate_commands(CLI::App& app, Action* action);  // simulate
 void add_scenes_commands(CLI::App& app, Action* action);  // scenes (cmd_scenes.cc)
 // The `file:PATH` method family (formations made in another simulator, cmd_scenes.cc), and the

@@ -8,3 +8,8 @@ formbench_add_test(policy_tests
   episode_test.cc
   vmas_reference_test.cc
   LIBS formbench::policy)
+# MAPPO training: PyTorch-parity fixtures (tests/policy/fixtures/make_ppo_fixtures.py), GAE, Adam,
+# determinism, --resume, the two-update smoke training.
+formbench_add_test(policy_train_tests
+  train_test.cc
+  LIBS formbench::policy)
