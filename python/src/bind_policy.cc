@@ -357,7 +357,8 @@ the last reset() resets the policy with seeds 0..envs-1. Releases the GIL.)doc")
         d["seed"] = r.seed;
         d["max_steps"] = s.max_steps;
         d["sr"] = r.sr;
-        d["mes"] = r.mes;
+        // MES is undefined when no run succeeded: None, as `eval --format json` prints null.
+        d["mes"] = std::isnan(r.mes) ? py::object(py::none()) : py::object(py::float_(r.mes));
         d["mean_return"] = r.mean_return;
         d["collisions_per_episode"] = r.collisions_per_episode;
         d["wall_s"] = r.wall_s;

@@ -435,7 +435,7 @@ TEST(StudyFiles, OutOfRangeAndNonIntegerNumbersAreInputErrors) {
       EXPECT_NE(std::string(e.what()).find(file), std::string::npos) << e.what();
     }
   };
-  for (const std::string& bad : {"1e999", "1e300", "6.5", "-1e300"}) {
+  for (const std::string& bad : std::vector<std::string>{"1e999", "1e300", "6.5", "-1e300"}) {
     nlohmann::json j = study;
     std::ofstream(dir + "/study.json", std::ios::trunc) << with(j, &j["settings"]["runs"], bad);
     expect_refused([&] { read_study_dir(dir); }, "study.json", "study runs " + bad);
@@ -443,7 +443,7 @@ TEST(StudyFiles, OutOfRangeAndNonIntegerNumbersAreInputErrors) {
   std::ofstream(dir + "/study.json", std::ios::trunc) << study.dump(2);
   EXPECT_NO_THROW(read_study_dir(dir));
   for (const char* key : {"n", "run", "steps", "num_inside", "index", "scene_seed"}) {
-    for (const std::string& bad : {"1e999", "1e300", "2.5", "-1"}) {
+    for (const std::string& bad : std::vector<std::string>{"1e999", "1e300", "2.5", "-1"}) {
       // -1 is out of range for the unsigned index and seed only (the others are ints).
       const bool unsigned_key = std::string(key) == "index" || std::string(key) == "scene_seed";
       if (bad == "-1" && !unsigned_key) continue;

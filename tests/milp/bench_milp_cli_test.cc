@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "formbench/lib/instance.h"
+#include "formbench/lib/limits.h"
 #include "formbench/milp/instances.h"
 #include "tests/test_util.h"
 
@@ -82,26 +83,35 @@ TEST(OptimalCli, ExportRefusesNonRegularTargets) {
 // the whole text), so the process peaked well above the file's size. Streamed, the peak stays
 // far below it. Peak RSS of the child as /usr/bin/time reports it (kB).
 TEST(OptimalCli, ExportStreamsBelowTheFileSize) {
+  // At the robot limit (kMaxRobots) the model file is several times the process's own footprint;
+  // a streamed export adds little to the peak memory of the same solve without export, while
+  // building the text in memory adds at least the file's size.
   if (std::system("test -x /usr/bin/time") != 0) GTEST_SKIP() << "/usr/bin/time not installed";
   const std::string dir = temp_dir();
   std::ostringstream robots;
-  for (int i = 0; i < 600; ++i)
-    robots << (i ? "," : "") << "[" << (i % 30) * 0.3 + 0.05 << "," << (i / 30) * 0.3 + 0.05 << "]";
+  for (int i = 0; i < kMaxRobots; ++i)
+    robots << (i ? "," : "") << "[" << (i % 20) * 0.3 + 0.05 << "," << (i / 20) * 0.3 + 0.05 << "]";
   write_text(dir + "/big.json",
-             R"({"footprint": {"rectangles": [[0,0,9,6]]}, "robots": [)" + robots.str() + "]}");
+             R"({"footprint": {"rectangles": [[0,0,6,3]]}, "robots": [)" + robots.str() + "]}");
+  const auto peak_mb = [&](const std::string& extra) {
+    const std::string cmd = "/usr/bin/time -f %M -o '" + dir +
+                            "/rss' '" FORMBENCH_BINARY "' optimal --instance '" + dir +
+                            "/big.json' --node-limit 1 --no-certify " + extra + " > /dev/null";
+    EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
+    return std::atof(read_text(dir + "/rss").c_str()) / 1024;
+  };
+  const double base_mb = peak_mb("");
   for (const char* opt : {"--export-lp", "--export-mps"}) {
     SCOPED_TRACE(opt);
     const std::string file = dir + "/m.out";
-    const std::string cmd =
-        "/usr/bin/time -f %M -o '" + dir + "/rss' '" FORMBENCH_BINARY "' optimal --instance '" +
-        dir + "/big.json' --node-limit 1 " + "--no-certify " + opt + " '" + file + "' > /dev/null";
-    ASSERT_EQ(std::system(cmd.c_str()), 0);
-    const double peak_mb = std::atof(read_text(dir + "/rss").c_str()) / 1024;
+    const double export_mb = peak_mb(std::string(opt) + " '" + file + "'");
     struct stat st;
     ASSERT_EQ(stat(file.c_str(), &st), 0);
     const double file_mb = static_cast<double>(st.st_size) / (1024 * 1024);
-    EXPECT_GT(file_mb, 60);
-    EXPECT_LT(peak_mb, 0.5 * file_mb) << "peak " << peak_mb << " MB, file " << file_mb << " MB";
+    EXPECT_GT(file_mb, 4.0);
+    EXPECT_LT(export_mb - base_mb, 0.25 * file_mb)
+        << "peak " << export_mb << " MB (" << base_mb << " MB without export), file " << file_mb
+        << " MB";
     std::remove(file.c_str());
   }
 }
