@@ -53,7 +53,7 @@ void add_policy_commands(CLI::App& app, Action* action);    // act, eval, tune
 void add_bench_commands(CLI::App& app, Action* action);  // table3, table4, render, compare, merge
 void add_train_commands(CLI::App& app, Action* action);  // train
 void add_simulate_commands(CLI::App& app, Action* action);  // simulate
-void add_scenes_commands(CLI::App& app, Action* action);  // scenes (cmd_scenes.cc)
+void add_scenes_commands(CLI::App& app, Action* action);    // scenes (cmd_scenes.cc)
 // The `file:PATH` method family (formations made in another simulator, cmd_scenes.cc), and the
 // check of such files against a study's plan before it starts (InputError on a mismatch).
 void register_file_methods(bench::MethodRegistry& registry);

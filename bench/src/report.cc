@@ -6,6 +6,7 @@
 #include <cctype>
 #include <cmath>
 #include <filesystem>
+#include <functional>
 #include <map>
 
 #include "formbench/bench/figures.h"
@@ -279,27 +280,8 @@ std::string table3_md(const StudySettings& s, const std::vector<CellSummary>& ce
       }
       out += "\n";
     }
-    if (!s.stop_at_success) {
-      // Without the stop, SR counts runs that succeeded at some step; the sustained rate those
-      // whose last step still succeeds (the paper's "remains below 0.15" admits both readings).
-      out += "\nSustained success (the formation at the last step succeeds):\n\n| Environment |";
-      for (int n : s.ns) out += fmt::format(" N = {} |", n);
-      out += "\n|---|";
-      for (std::size_t k = 0; k < s.ns.size(); ++k) out += "---|";
-      out += "\n";
-      for (Env e : s.envs) {
-        out += "| " + env_name(e) + " |";
-        for (int n : s.ns) {
-          const CellSummary* c = find_cell(cells, m, e, n);
-          out += " " + (c ? percent(c->success_rate, false) : std::string("–")) + " |";
-        }
-        out += "\n";
-      }
-    }
-    bool scored = false;
-    for (const CellSummary& c : cells) scored = scored || (c.method == m && c.l1.count > 0);
-    if (scored) {
-      out += "\nAvg. L1 cost of the final formations (to the closest optimal formation):\n\n";
+    // One value per environment (rows) and N (columns) of method m.
+    const auto env_by_n_table = [&](const std::function<std::string(const CellSummary&)>& text) {
       out += "| Environment |";
       for (int n : s.ns) out += fmt::format(" N = {} |", n);
       out += "\n|---|";
@@ -309,10 +291,22 @@ std::string table3_md(const StudySettings& s, const std::vector<CellSummary>& ce
         out += "| " + env_name(e) + " |";
         for (int n : s.ns) {
           const CellSummary* c = find_cell(cells, m, e, n);
-          out += " " + (c ? pm(c->l1, false) : std::string("–")) + " |";
+          out += " " + (c ? text(*c) : std::string("–")) + " |";
         }
         out += "\n";
       }
+    };
+    if (!s.stop_at_success) {
+      // Without the stop, SR counts runs that succeeded at some step; the sustained rate those
+      // whose last step still succeeds (the paper's "remains below 0.15" admits both readings).
+      out += "\nSustained success (the formation at the last step succeeds):\n\n";
+      env_by_n_table([](const CellSummary& c) { return percent(c.success_rate, false); });
+    }
+    bool scored = false;
+    for (const CellSummary& c : cells) scored = scored || (c.method == m && c.l1.count > 0);
+    if (scored) {
+      out += "\nAvg. L1 cost of the final formations (to the closest optimal formation):\n\n";
+      env_by_n_table([](const CellSummary& c) { return pm(c.l1, false); });
     }
     out += "\n";
   }

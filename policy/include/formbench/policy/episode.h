@@ -120,10 +120,10 @@ struct EvaluationResult {
   Env env = Env::kE1;
   int n = 0;
   int runs = 0;
-  std::uint64_t seed = 0;             // run k uses scene seed seed + k
-  double sr = 0;                      // share of successful runs
-  double mes = 0;  // mean success step of the successful runs; NaN when none succeeded
-  double mean_return = 0;             // mean over runs
+  std::uint64_t seed = 0;  // run k uses scene seed seed + k
+  double sr = 0;           // share of successful runs
+  double mes = 0;          // mean success step of the successful runs; NaN when none succeeded
+  double mean_return = 0;  // mean over runs
   double collisions_per_episode = 0;  // mean collision_steps
   double wall_s = 0;
   std::vector<EpisodeResult> episodes;
