@@ -310,22 +310,10 @@ namespace formbench::milp {
 std::string exact_feasibility_violation(
     const Instance& instance, const std::vector<std::pair<std::string, std::string>>& targets,
     int spacing_facets) {
-  auto parse = [](const std::string& s, mpq_class* q) {
-    try {
-      if (s.find('/') != std::string::npos || s.find_first_of(".eE") == std::string::npos) {
-        *q = mpq_class(s);
-        q->canonicalize();
-      } else {
-        *q = mpq_class(std::stod(s));
-      }
-      return true;
-    } catch (const std::exception&) {
-      return false;
-    }
-  };
   std::vector<mpq_class> xs(targets.size()), ys(targets.size());
   for (size_t i = 0; i < targets.size(); ++i)
-    if (!parse(targets[i].first, &xs[i]) || !parse(targets[i].second, &ys[i]))
+    if (!detail::parse_rational(targets[i].first, &xs[i]) ||
+        !detail::parse_rational(targets[i].second, &ys[i]))
       return "target " + std::to_string(i) + " is not a number";
   if (spacing_facets < 3) return "spacing_facets must be at least 3";
   return detail::exact_violation(instance, xs, ys, spacing_facets);

@@ -26,6 +26,20 @@ bool inside_both(const Footprint& f, double x, double y) {
 
 }  // namespace
 
+bool parse_rational(const std::string& s, mpq_class* q) {
+  try {
+    if (s.find('/') != std::string::npos || s.find_first_of(".eE") == std::string::npos) {
+      *q = mpq_class(s);
+      q->canonicalize();
+    } else {
+      *q = mpq_class(std::stod(s));
+    }
+    return true;
+  } catch (const std::exception&) {
+    return false;
+  }
+}
+
 double nearest_double(const mpq_class& q) {
   double best = q.get_d();
   Q err = abs_q(Q(best) - q);
@@ -95,20 +109,6 @@ double round_up(const Q& q) {
   return d;
 }
 
-bool parse_q(const std::string& s, Q* q) {
-  try {
-    if (s.find('/') != std::string::npos || s.find_first_of(".eE") == std::string::npos) {
-      *q = Q(s);
-      q->canonicalize();
-    } else {
-      *q = Q(std::stod(s));
-    }
-    return true;
-  } catch (const std::exception&) {
-    return false;
-  }
-}
-
 }  // namespace
 
 TargetsCheck check_targets(const Instance& instance, const std::vector<Vec2>& targets,
@@ -156,7 +156,9 @@ std::string exact_l1_cost(const Instance& instance,
   Q cost = 0;
   for (size_t i = 0; i < targets.size() && i < instance.robots.size(); ++i) {
     Q x, y;
-    if (!parse_q(targets[i].first, &x) || !parse_q(targets[i].second, &y)) return "";
+    if (!detail::parse_rational(targets[i].first, &x) ||
+        !detail::parse_rational(targets[i].second, &y))
+      return "";
     cost += abs_q(Q(instance.robots[i].x) - x) + abs_q(Q(instance.robots[i].y) - y);
   }
   cost.canonicalize();

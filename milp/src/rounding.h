@@ -6,10 +6,16 @@
 
 #include <gmpxx.h>
 
+#include <string>
+
 #include "formbench/lib/geometry.h"
 #include "model.h"
 
 namespace formbench::milp::detail {
+
+// Parses a target coordinate as printed in `exact_targets` ("p/q" or an integer, exactly) or as
+// a decimal double (the double's exact value); false when s is neither.
+bool parse_rational(const std::string& s, mpq_class* q);
 
 // Exact point in polygon with holes, boundary included (defined in exact.cc, the checker's).
 bool exact_footprint_contains(const Footprint& f, const mpq_class& x, const mpq_class& y);
