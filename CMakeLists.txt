@@ -46,6 +46,18 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 # extension (python/), a shared object.
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 option(FORMBENCH_PYTHON "Build the Python package when Python 3 headers and pybind11 are found" ON)
+# Not in the sanitizer and fuzz builds: an ASan-instrumented extension module can only be loaded
+# into a process whose first loaded library is the ASan runtime, and Debian's /usr/bin/python3 is
+# not instrumented ("ASan runtime does not come first in initial library list"). Forcing it in with
+# LD_PRELOAD would put the whole interpreter, numpy and torch under LeakSanitizer and report their
+# allocations, not formbench's. The extension's C++ (lib, milp, baselines, policy, bench) is what
+# the sanitized GoogleTest suite exercises; the Python bindings are tested by the normal build.
+if(FORMBENCH_SANITIZE OR FORMBENCH_FUZZ)
+  if(FORMBENCH_PYTHON)
+    message(STATUS "formbench Python package: skipped in the sanitizer/fuzz build (see CMakeLists)")
+  endif()
+  set(FORMBENCH_PYTHON OFF)
+endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(CGAL REQUIRED)
