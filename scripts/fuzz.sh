@@ -63,6 +63,33 @@ for t in "${TARGETS[@]}"; do bins+=("fuzz_$t"); done
 [ "$BUILD_FIRST" = 0 ] || nice -n 10 cmake --build "$BUILD" -j 2 --target "${bins[@]}"
 
 . scripts/sanitizer_env.sh
+# One scratch directory for this run, under which every target process makes its
+# formbench-fuzz-PID folder (fuzz/fuzz_common.h). A target removes its own at exit, but not when
+# it is killed (libFuzzer's -timeout and -rss_limit_mb exits, a crash, timeout(1), Ctrl-C): the
+# trap removes the run's folder whatever ends the script, after stopping the targets still running
+# (each runs in its own process group, set -m). Only SIGKILL of the script itself escapes the trap;
+# the next run removes such leftovers (formbench-fuzz-run-PID whose PID is gone).
+scratch_parent=${FORMBENCH_FUZZ_TMP:-}
+if [ -z "$scratch_parent" ]; then
+  if [ -w /dev/shm ]; then scratch_parent=/dev/shm; else scratch_parent=${TMPDIR:-/tmp}; fi
+fi
+for old in "$scratch_parent"/formbench-fuzz-run-*; do
+  [ -d "$old" ] || continue
+  kill -0 "${old##*-}" 2>/dev/null || rm -rf "$old"
+done
+FORMBENCH_FUZZ_TMP=$scratch_parent/formbench-fuzz-run-$$
+mkdir -p "$FORMBENCH_FUZZ_TMP"
+export FORMBENCH_FUZZ_TMP
+set -m
+stop_targets() {
+  local p
+  for p in $(jobs -p); do kill -TERM -- "-$p" 2>/dev/null || true; done
+  wait 2>/dev/null || true
+}
+cleanup() { rm -rf "$FORMBENCH_FUZZ_TMP"; }
+trap cleanup EXIT
+trap 'stop_targets; cleanup; trap - INT; kill -INT $$' INT
+trap 'stop_targets; cleanup; trap - TERM; kill -TERM $$' TERM
 # libFuzzer reports leaks itself (-detect_leaks=1); the deadly-signal handler must see aborts.
 export ASAN_OPTIONS="${ASAN_OPTIONS/abort_on_error=1/abort_on_error=0}"
 mkdir -p "$BUILD/logs" "$BUILD/artifacts" "$BUILD/corpus"
