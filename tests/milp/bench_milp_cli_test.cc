@@ -87,6 +87,14 @@ TEST(OptimalCli, ExportStreamsBelowTheFileSize) {
   // a streamed export adds little to the peak memory of the same solve without export, while
   // building the text in memory adds at least the file's size.
   if (std::system("test -x /usr/bin/time") != 0) GTEST_SKIP() << "/usr/bin/time not installed";
+#if defined(__SANITIZE_ADDRESS__)
+  // Under AddressSanitizer the peak RSS measures ASan's allocator, not formbench's: freed blocks
+  // wait in a 256 MB quarantine and every block carries redzones and shadow memory (measured in
+  // build-asan: +30 MB over a 6.7 MB file, +3.2 MB with quarantine_size_mb=0, against 1.7 MB
+  // allowed). The normal build checks the streaming; the sanitizer build runs the export in the
+  // other OptimalCli tests.
+  GTEST_SKIP() << "peak RSS is not formbench's under AddressSanitizer";
+#endif
   const std::string dir = temp_dir();
   std::ostringstream robots;
   for (int i = 0; i < kMaxRobots; ++i)
