@@ -1,6 +1,7 @@
 // `formbench optimal` (SPEC §7) and `formbench bench-polish`; `formbench bench-milp` is in
 // cmd_bench_milp.cc.
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <fstream>
 #include <iostream>
@@ -28,7 +29,7 @@ nlohmann::json finite_or_null(double v) {
 }
 
 static nlohmann::json result_json(const Instance& inst, const milp::FormationResult& r,
-                                  int spacing_facets) {
+                                  const std::optional<milp::TargetsCheck>& check) {
   nlohmann::json targets = nlohmann::json::array(), exact = nlohmann::json::array();
   for (const Vec2& t : r.targets) targets.push_back({t.x, t.y});
   for (const auto& [x, y] : r.exact_targets) exact.push_back({x, y});
@@ -49,7 +50,7 @@ static nlohmann::json result_json(const Instance& inst, const milp::FormationRes
   if (!r.targets.empty()) {
     j["s_load"] = evaluate_loads(inst.footprint, inst.com, r.targets).s_load;
     // What a user's own checks say about the printed doubles (exact over their values).
-    const milp::TargetsCheck c = milp::check_targets(inst, r.targets, spacing_facets);
+    const milp::TargetsCheck& c = *check;
     j["targets_objective"] = c.l1_cost;
     j["targets_check"] = {{"inside", c.inside},
                           {"exactly_inside", c.exactly_inside},
@@ -145,6 +146,14 @@ void add_optimal_command(CLI::App& app, Action* action) {
                   "the Euclidean optimum (lower bound: inscribed-K-gon MILP)");
     add_format_option(cmd, &o->format);
     on_run(cmd, action, [o]() {
+      // --time-limit covers the whole command and time_s is its wall time: reading and checking
+      // the instance (a 20,000-vertex polygon is not free) and the exports are taken off the
+      // solver's budget, and time_s is measured when the result and its checks are ready (the
+      // --euclidean polish reports its own times).
+      const auto started = std::chrono::steady_clock::now();
+      const auto since_start = [started] {
+        return std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+      };
       const Instance inst = read_instance(o->instance);
       milp::validate_settings(o->settings);
       o->settings.certify = !o->no_certify;
@@ -155,8 +164,13 @@ void add_optimal_command(CLI::App& app, Action* action) {
       if (!o->export_mps.empty())
         write_file_atomic(o->export_mps,
                           [&](std::ostream& out) { milp::write_milp_mps(out, inst, facets); });
-      const milp::FormationResult r = milp::closest_balanced_formation(inst, o->settings);
+      milp::Settings settings = o->settings;
+      settings.time_limit_s = std::max(0.0, o->settings.time_limit_s - since_start());
+      milp::FormationResult r = milp::closest_balanced_formation(inst, settings);
       if (!r.call_ok) throw InputError(o->instance + ": " + r.call_error);
+      std::optional<milp::TargetsCheck> check;
+      if (!r.targets.empty()) check = milp::check_targets(inst, r.targets, facets);
+      r.time_s = since_start();
       std::optional<milp::PolishResult> polish;
       if (o->euclidean) {
         milp::PolishSettings ps;
@@ -164,7 +178,7 @@ void add_optimal_command(CLI::App& app, Action* action) {
         polish = milp::polish_euclidean(inst, r, ps);
       }
       if (o->format == Format::kJson) {
-        nlohmann::json j = result_json(inst, r, facets);
+        nlohmann::json j = result_json(inst, r, check);
         if (polish) j["euclidean"] = polish_json(*polish);
         print_json(j);
       } else {
@@ -175,7 +189,7 @@ void add_optimal_command(CLI::App& app, Action* action) {
                   << fmt::format("{:.4f}", r.time_s) << " s, certified "
                   << (r.certified ? "yes" : "no") << "\n";
         if (!r.targets.empty()) {
-          const milp::TargetsCheck c = milp::check_targets(inst, r.targets, facets);
+          const milp::TargetsCheck& c = *check;
           std::cout << "targets below: L1 cost " << fmt::format("{}", c.l1_cost) << ", inside "
                     << c.inside << "/" << c.n << " (exactly " << c.exactly_inside << ")"
                     << (r.exact_targets.empty()

@@ -10,8 +10,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <list>
+#include <map>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include "formbench/lib/error.h"
@@ -194,49 +197,83 @@ std::vector<Ring> Footprint::convex_decomposition() const {
   std::vector<Polygon> tris;
   CGAL::Polygon_triangulation_decomposition_2<K>()(pwh, std::back_inserter(tris));
 
-  // Hertel-Mehlhorn: remove a diagonal whenever the merged piece stays convex.
-  std::vector<std::vector<Point>> pieces;
-  for (const Polygon& t : tris) {
-    Polygon c = t;
-    if (c.orientation() == CGAL::CLOCKWISE) c.reverse_orientation();
-    pieces.emplace_back(c.vertices_begin(), c.vertices_end());
-  }
-  auto try_merge = [](const std::vector<Point>& a, const std::vector<Point>& b,
-                      std::vector<Point>* out) {
-    const size_t na = a.size(), nb = b.size();
-    for (size_t i = 0; i < na; ++i) {
-      const Point& u = a[i];
-      const Point& v = a[(i + 1) % na];
-      for (size_t j = 0; j < nb; ++j) {
-        if (!(b[j] == v && b[(j + 1) % nb] == u)) continue;
-        // a: ... u v ...; b: ... v u .... Merged: a from v round to u, then b from u to v.
-        std::vector<Point> m;
-        for (size_t k = 1; k <= na; ++k) m.push_back(a[(i + k) % na]);      // v ... u
-        for (size_t k = 2; k <= nb - 1; ++k) m.push_back(b[(j + k) % nb]);  // after u ... before v
-        Polygon poly(m.begin(), m.end());
-        if (!poly.is_convex()) return false;
-        const Polygon clean = without_collinear(poly);
-        *out = std::vector<Point>(clean.vertices_begin(), clean.vertices_end());
-        return true;
-      }
-    }
-    return false;
+  // Hertel-Mehlhorn on a half-edge structure: the triangles' edges are half-edges with next/prev
+  // links; each interior diagonal is visited once and removed when both its endpoints stay convex
+  // in the merged piece (two convex polygons sharing an edge merge into a convex one exactly
+  // then). Each step is O(1), so the merging is linear in the triangle count after an
+  // O(n log n) vertex index. The earlier pairwise rescan of all pieces after every merge was
+  // cubic: minutes for a 20,000-vertex star polygon (issue 11).
+  std::vector<Point> pts;
+  std::map<Point, int, bool (*)(const Point&, const Point&)> index(
+      [](const Point& a, const Point& b) { return CGAL::compare_xy(a, b) == CGAL::SMALLER; });
+  const auto id_of = [&](const Point& p) {
+    const auto [it, fresh] = index.emplace(p, static_cast<int>(pts.size()));
+    if (fresh) pts.push_back(p);
+    return it->second;
   };
-  bool merged = true;
-  while (merged) {
-    merged = false;
-    for (size_t i = 0; i < pieces.size() && !merged; ++i)
-      for (size_t j = i + 1; j < pieces.size() && !merged; ++j) {
-        std::vector<Point> m;
-        if (try_merge(pieces[i], pieces[j], &m)) {
-          pieces[i] = std::move(m);
-          pieces.erase(pieces.begin() + static_cast<long>(j));
-          merged = true;
-        }
-      }
+  const size_t nh = 3 * tris.size();
+  std::vector<int> origin(nh), next(nh), prev(nh), twin(nh, -1);
+  std::vector<char> alive(nh, 1);
+  std::unordered_map<std::uint64_t, int> by_ends;
+  by_ends.reserve(nh);
+  const auto key = [](int a, int b) {
+    return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32) |
+           static_cast<std::uint32_t>(b);
+  };
+  for (size_t t = 0; t < tris.size(); ++t) {
+    Polygon c = tris[t];
+    if (c.orientation() == CGAL::CLOCKWISE) c.reverse_orientation();
+    for (int k = 0; k < 3; ++k) {
+      const size_t h = 3 * t + static_cast<size_t>(k);
+      origin[h] = id_of(c.vertex(k));
+      next[h] = static_cast<int>(3 * t + static_cast<size_t>((k + 1) % 3));
+      prev[h] = static_cast<int>(3 * t + static_cast<size_t>((k + 2) % 3));
+    }
   }
+  for (size_t h = 0; h < nh; ++h) {
+    const int u = origin[h], v = origin[static_cast<size_t>(next[h])];
+    const auto it = by_ends.find(key(v, u));
+    if (it != by_ends.end()) {
+      twin[h] = it->second;
+      twin[static_cast<size_t>(it->second)] = static_cast<int>(h);
+    } else {
+      by_ends.emplace(key(u, v), static_cast<int>(h));
+    }
+  }
+  const auto convex_at = [&](int a, int b, int c) {
+    return CGAL::orientation(pts[static_cast<size_t>(a)], pts[static_cast<size_t>(b)],
+                             pts[static_cast<size_t>(c)]) != CGAL::RIGHT_TURN;
+  };
+  for (size_t h = 0; h < nh; ++h) {
+    const int t = twin[h];
+    if (t < static_cast<int>(h) || !alive[h]) continue;  // boundary edge, or visited from t
+    const auto ht = static_cast<size_t>(t);
+    // h: u -> v in piece A, t: v -> u in piece B. Merged: p -> u -> q and r -> v -> s.
+    const int u = origin[h], v = origin[ht];
+    const int p = origin[static_cast<size_t>(prev[h])];
+    const int q = origin[static_cast<size_t>(next[static_cast<size_t>(next[ht])])];
+    const int r = origin[static_cast<size_t>(prev[ht])];
+    const int sv = origin[static_cast<size_t>(next[static_cast<size_t>(next[h])])];
+    if (!convex_at(p, u, q) || !convex_at(r, v, sv)) continue;
+    const int ph = prev[h], nh_ = next[h], pt = prev[ht], nt = next[ht];
+    next[static_cast<size_t>(ph)] = nt;
+    prev[static_cast<size_t>(nt)] = ph;
+    next[static_cast<size_t>(pt)] = nh_;
+    prev[static_cast<size_t>(nh_)] = pt;
+    alive[h] = alive[ht] = 0;
+  }
+  // Each remaining cycle of half-edges is one convex piece; straight-on vertices are dropped.
   std::vector<Ring> out;
-  for (const auto& p : pieces) out.push_back(to_ring(Polygon(p.begin(), p.end())));
+  std::vector<char> seen(nh, 0);
+  for (size_t h = 0; h < nh; ++h) {
+    if (!alive[h] || seen[h]) continue;
+    std::vector<Point> piece;
+    for (size_t e = h; !seen[e]; e = static_cast<size_t>(next[e])) {
+      seen[e] = 1;
+      piece.push_back(pts[static_cast<size_t>(origin[e])]);
+    }
+    out.push_back(to_ring(without_collinear(Polygon(piece.begin(), piece.end()))));
+  }
   return out;
 }
 

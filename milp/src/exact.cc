@@ -27,12 +27,25 @@ bool on_segment(const Q& px, const Q& py, Vec2 a, Vec2 b) {
   return px >= std::min(ax, bx) && px <= std::max(ax, bx) && py >= std::min(ay, by) &&
          py <= std::max(ay, by);
 }
+double round_up(const Q& q) {
+  double d = q.get_d();
+  if (Q(d) < q) d = std::nextafter(d, HUGE_VAL);
+  return d;
+}
+
 // 1 inside, 0 on the boundary, -1 outside.
 int ring_side(const Ring& ring, const Q& px, const Q& py) {
   bool in = false;
   const size_t k = ring.size();
+  // py lies in [lo, hi] (doubles): an edge with both ends strictly below lo or strictly above hi
+  // neither contains the point nor crosses its horizontal line, which double comparisons decide
+  // exactly. Only the few edges near that line need rational arithmetic, so a 20,000-vertex
+  // ring costs 20,000 comparisons instead of 20,000 rational cross products (issue 11: the
+  // certificate of a 20,000-vertex star took 1 s of a 1 s time limit).
+  const double lo = round_down(py), hi = round_up(py);
   for (size_t e = 0; e < k; ++e) {
     const Vec2 a = ring[e], b = ring[(e + 1) % k];
+    if ((a.y < lo && b.y < lo) || (a.y > hi && b.y > hi)) continue;
     if (on_segment(px, py, a, b)) return 0;
     const Q ay(a.y), by(b.y);
     if ((ay > py) != (by > py)) {

@@ -165,6 +165,36 @@ TEST(Footprint, ConvexDecompositionCoversExactly) {
   }
 }
 
+// Issue 11: the Hertel-Mehlhorn merging rescanned every pair of pieces after each merge (cubic):
+// a 20,000-vertex star polygon ran for minutes. Merged on a half-edge structure it is linear;
+// the pieces must still be convex, cover the polygon exactly and stay within Hertel-Mehlhorn's
+// bound: at most 4x the optimum, which needs at least ceil(r/2) + 1 pieces for r reflex vertices
+// (each piece boundary resolves at most two reflex vertices).
+TEST(Footprint, ConvexDecompositionOfA20000VertexStarIsConvexAndComplete) {
+  Rng rng(11);
+  const Footprint f(star_polygon(rng, {0, 0}, 2.0, 20000, 0.5));
+  const std::vector<Ring> pieces = f.convex_decomposition();
+  double sum = 0;
+  for (const Ring& p : pieces) {
+    ASSERT_GE(p.size(), 3u);
+    sum += signed_area(p);
+    for (size_t i = 0; i < p.size(); ++i) {
+      const Vec2 u = p[i], v = p[(i + 1) % p.size()], w = p[(i + 2) % p.size()];
+      ASSERT_GT(cross(v - u, w - v), -1e-15);
+    }
+  }
+  EXPECT_NEAR(sum, f.area(), 1e-9);
+  const Ring& r = f.outer();
+  size_t reflex = 0;
+  for (size_t i = 0; i < r.size(); ++i) {
+    const Vec2 u = r[(i + r.size() - 1) % r.size()], v = r[i], w = r[(i + 1) % r.size()];
+    reflex += cross(v - u, w - v) < 0;
+  }
+  EXPECT_GT(reflex, 1000u);  // a real star, not a convex polygon
+  EXPECT_LE(pieces.size(), 4 * (reflex / 2 + 2));
+  EXPECT_GE(pieces.size(), reflex / 2 + 1);
+}
+
 TEST(Footprint, ConvexHullContainsEveryVertex) {
   for (const Footprint& f : sample_footprints()) {
     const Ring hull = f.convex_hull();

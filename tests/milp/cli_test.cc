@@ -4,10 +4,13 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <chrono>
 #include <cmath>
 #include <fstream>
 
+#include "formbench/lib/generators.h"
 #include "formbench/lib/instance.h"
+#include "formbench/lib/random.h"
 #include "formbench/milp/formation.h"
 #include "formbench/milp/instances.h"
 #include "formbench/milp/targets_check.h"
@@ -86,6 +89,37 @@ TEST(OptimalCli, BadInputExitsTwoWithAOneLineMessage) {
   EXPECT_NE(r.err.find("time-limit"), std::string::npos) << r.err;
   r = run_formbench("optimal --instance '" + dir + "/ok.json' --export-lp /nonexistent/dir/m.lp");
   EXPECT_EQ(r.exit_code, 2);
+}
+
+// Issue 11: `optimal --time-limit 1` on a 20,000-vertex star polygon ran 61 s (over 300 s under
+// load on the code before this test) with time_s 0.128: the convex decomposition (cubic
+// Hertel-Mehlhorn merging), the exact certificate (rational arithmetic over every edge) and the
+// reading of the file were outside the limit. Now the command returns within the limit plus the
+// few tenths the reading and decomposition take (0.2 s over in Release; the bound leaves room
+// for a sanitizer build under load), and time_s is its wall time.
+TEST(OptimalCli, TimeLimitCoversAHugePolygon) {
+  const std::string dir = temp_dir();
+  Rng rng(3);
+  Instance inst;
+  inst.footprint = Footprint(star_polygon(rng, {0, 0}, 2.0, 20000, 0.5));
+  for (int i = 0; i < 20; ++i) inst.robots.push_back({-1.5 + 3.0 * i / 19, 1.6});
+  inst.spacing = 0.1;
+  inst.com = inst.footprint.centroid();
+  write_text(dir + "/star.json", instance_to_json(inst).dump());
+  const double limit = 1.0;
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto r = run_formbench("optimal --instance '" + dir + "/star.json' --format json " +
+                               "--time-limit " + std::to_string(limit));
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  const double time_s = j["time_s"].get<double>();
+  EXPECT_LT(wall, limit + 8.0) << j["status"];
+  EXPECT_LE(time_s, wall);
+  EXPECT_GT(time_s, wall - 2.0) << "time_s " << time_s << " s of a " << wall << " s run";
+  if (j["status"] == "time_limit") {
+    EXPECT_GE(time_s, limit);
+  }
 }
 
 TEST(OptimalCli, TextFormatAndBenchCommandRun) {
