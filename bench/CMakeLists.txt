@@ -64,3 +64,10 @@ if(FORMBENCH_POLICY_NATIVE AND FORMBENCH_HAS_MARCH_NATIVE)
   target_compile_options(formbench_policy_bench PRIVATE -march=native -Wno-maybe-uninitialized)
   target_compile_definitions(formbench_policy_bench PRIVATE EIGEN_MAX_ALIGN_BYTES=16)
 endif()
+
+# The sanitizer build (make test-asan, a CI stage) builds what the test suite runs: the two
+# hand-run benchmarks above are not built by default there (`cmake --build build-asan --target
+# bench_baselines` still builds one).
+if(FORMBENCH_SANITIZE)
+  set_target_properties(bench_baselines formbench_policy_bench PROPERTIES EXCLUDE_FROM_ALL ON)
+endif()
