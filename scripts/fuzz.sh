@@ -11,7 +11,8 @@
 #
 # --max-time S stops each target after S seconds even when RUNS is not reached (then it counts
 # as failed to reach RUNS in the exit status; the summary shows how far it got).
-# --replay runs each target once over its committed corpus only (what .ci/run does: seconds).
+# --replay runs each target once over its committed corpus only (seconds once built; not a CI
+# stage: make test-asan replays the same corpora through fuzz_replay.*, see fuzz/README.md).
 # --jobs J runs J targets at a time (default 1; the machine is shared). Everything runs under
 # nice -n 10. The exit status is 1 when any target crashed or failed to reach RUNS.
 set -euo pipefail
@@ -33,7 +34,7 @@ while [ $# -gt 0 ]; do
     --no-build) BUILD_FIRST=0; shift ;;
     --max-time) MAX_TIME=$2; shift 2 ;;
     --summary) SUMMARY=$2; shift 2 ;;
-    -h|--help) sed -n '2,14p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,17p' "$0"; exit 0 ;;
     -*) echo "fuzz.sh: unknown option $1" >&2; exit 2 ;;
     *) TARGETS+=("$1"); shift ;;
   esac
