@@ -22,9 +22,10 @@ target_link_libraries(formbench_lib
   PRIVATE CGAL::CGAL formbench_warnings)
 # CGAL's arrangement iterators (used by its Boolean set operations) static_cast DCEL base objects
 # to the arrangement's derived face/halfedge types, which UBSan's vptr check reports on every
-# rectangle union (CGAL issues #5241 and #9140, open upstream). The sanitizer and fuzz builds turn
-# that single check off for the single translation unit that includes CGAL; every other check
-# stays on there, and vptr stays on everywhere else.
+# rectangle union (CGAL issue #9140, open, fix proposed in PR #9141; reported before as #5241,
+# closed, and for do_intersect as #9525, open; checked 2026-12-15). The sanitizer and fuzz
+# builds turn that single check off for the single translation unit that includes CGAL; every
+# other check stays on there, and vptr stays on everywhere else.
 if(FORMBENCH_SANITIZE OR FORMBENCH_FUZZ)
   set_source_files_properties(src/cgal_polygon.cc PROPERTIES COMPILE_OPTIONS -fno-sanitize=vptr)
 endif()
