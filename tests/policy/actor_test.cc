@@ -5,8 +5,11 @@
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <cmath>
 #include <cstdlib>
+#include <string>
 
 #include "formbench/lib/instance.h"
 #include "formbench/policy/policy_file.h"
@@ -130,7 +133,10 @@ TEST(Exporter, ExportsASyntheticBenchmarlCheckpointMadeWithTorch) {
   if (probe.exit_code != 0)
     GTEST_SKIP() << "/usr/bin/python3 cannot import torch (install Debian's python3-torch): "
                  << probe.err;
-  const std::string dir = ::testing::TempDir() + "policy_benchmarl_export";
+  // The pid keeps concurrent runs apart (make test and make test-asan in two worktrees shared
+  // one fixed folder, and one run removed the other's checkpoints).
+  const std::string dir =
+      ::testing::TempDir() + "policy_benchmarl_export_" + std::to_string(::getpid());
   ASSERT_EQ(std::system(("rm -rf " + dir + " && mkdir -p " + dir).c_str()), 0);
   const CommandResult r =
       run_command_for_test("/usr/bin/python3 " + std::string(FORMBENCH_SOURCE_DIR) +
@@ -155,7 +161,9 @@ TEST(Exporter, RefusesNanAndInfiniteWeights) {
   if (probe.exit_code != 0)
     GTEST_SKIP() << "/usr/bin/python3 cannot import torch (install Debian's python3-torch): "
                  << probe.err;
-  const std::string dir = ::testing::TempDir() + "policy_nan_export";
+  // The pid keeps concurrent runs apart (make test and make test-asan in two worktrees shared
+  // one fixed folder, and one run removed the other's checkpoints).
+  const std::string dir = ::testing::TempDir() + "policy_nan_export_" + std::to_string(::getpid());
   ASSERT_EQ(std::system(("rm -rf " + dir + " && mkdir -p " + dir).c_str()), 0);
   const CommandResult made = run_command_for_test(
       "/usr/bin/python3 -c \"import torch; torch.manual_seed(0); "

@@ -4,7 +4,10 @@
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <cstring>
+#include <string>
 
 #include "formbench/lib/error.h"
 #include "formbench/policy/policy_file.h"
@@ -172,7 +175,7 @@ TEST(PolicyFile, CliRejectsCorruptWeightsWithExitCode2) {
       fixture_path_for_test("actor_2x16_tanh_n3.safetensors"));
   ASSERT_GT(good.size(), 100u);
   const std::string dir = ::testing::TempDir();
-  const std::string obs = dir + "policy_obs_3.json";
+  const std::string obs = dir + "policy_obs_3_" + std::to_string(::getpid()) + ".json";
   {
     std::ofstream o(obs);
     o << "{\"obs\": [[";
@@ -213,7 +216,7 @@ TEST(PolicyFile, CliActRejectsObservationsBeyondFloatRangeAndEmptyObs) {
   const std::string dir = ::testing::TempDir();
   const std::string weights = fixture_path_for_test("actor_2x16_tanh_n3.safetensors");
   const auto act = [&](const std::string& name, const std::string& obs_json) {
-    const std::string obs = dir + name;
+    const std::string obs = dir + std::to_string(::getpid()) + "_" + name;
     std::ofstream(obs) << obs_json;
     return run_command_for_test(std::string(FORMBENCH_BINARY) + " act --policy " + weights +
                                 " --obs " + obs + " --format json");
