@@ -88,50 +88,147 @@ bool exact_footprint_contains(const Footprint& f, const mpq_class& x, const mpq_
   return footprint_contains(f, x, y);
 }
 
-double safe_bound(const Model& m, const std::vector<Decision>& decisions,
-                  const Eigen::VectorXd& row_dual) {
-  const LpData<Q> lp = build_lp<Q>(m, decisions);
-  if (lp.empty) return HUGE_VAL;
-  const size_t rows = lp.rows.size();
-  if (static_cast<size_t>(row_dual.size()) != rows) return -HUGE_VAL;
-  std::vector<Q> d(lp.cols, Q(1));
-  Q total = lp.offset;
-  for (size_t r = 0; r < rows; ++r) {
+namespace {
+
+// Row part of the Neumaier-Shcherbina bound over any scalar: d = c - A^T y (c = 1) and
+// offset + sum_r y_r * (the row side y_r's sign allows), y clamped to that sign. False when a
+// dual is not finite.
+template <class T>
+bool ns_rows(const LpData<T>& lp, const Eigen::VectorXd& row_dual, std::vector<T>* d, T* total) {
+  d->assign(lp.cols, T(1));
+  *total = lp.offset;
+  for (size_t r = 0; r < lp.rows.size(); ++r) {
     double y = row_dual[static_cast<Eigen::Index>(r)];
-    if (!std::isfinite(y)) return -HUGE_VAL;
+    if (!std::isfinite(y)) return false;
     if (y > 0 && lp.row_lo_inf[r]) y = 0;
     if (y < 0 && lp.row_hi_inf[r]) y = 0;
     if (y == 0) continue;
-    const Q yq(y);
-    for (const auto& [c, v] : lp.rows[r]) d[c] -= yq * v;
-    total += yq * (y > 0 ? lp.row_lo[r] : lp.row_hi[r]);
+    const T yt(y);
+    for (const auto& [c, v] : lp.rows[r]) (*d)[c] -= yt * v;
+    *total += yt * (y > 0 ? lp.row_lo[r] : lp.row_hi[r]);
   }
+  return true;
+}
+
+}  // namespace
+
+double rational_safe_bound(const Model& m, const std::vector<Decision>& decisions,
+                           const Eigen::VectorXd& row_dual) {
+  const LpData<Q> lp = build_lp<Q>(m, decisions);
+  if (lp.empty) return HUGE_VAL;
+  if (static_cast<size_t>(row_dual.size()) != lp.rows.size()) return -HUGE_VAL;
+  std::vector<Q> d;
+  Q total;
+  if (!ns_rows(lp, row_dual, &d, &total)) return -HUGE_VAL;
   for (int j = 0; j < lp.cols; ++j) total += d[j] * (d[j] > 0 ? lp.col_lo[j] : lp.col_hi[j]);
   return round_down(total);
 }
 
+double IntervalBound::sum_down(int skip, double extra) const {
+  double s = Interval::add_down(rows_lo, extra);
+  for (int j = 0; j < static_cast<int>(term_lo.size()); ++j)
+    if (j != skip) s = Interval::add_down(s, term_lo[j]);
+  return s;
+}
+
+IntervalBound interval_bound(const Model& m, const std::vector<Decision>& decisions,
+                             const Eigen::VectorXd& row_dual) {
+  IntervalBound out;
+  bool& undecided = IntervalFlag::undecided();
+  undecided = false;
+  LpData<Interval> lp = build_lp<Interval>(m, decisions);
+  if (undecided) return out;
+  if (lp.empty) {
+    out.ok = out.empty = true;
+    return out;
+  }
+  if (static_cast<size_t>(row_dual.size()) != lp.rows.size()) return out;
+  Interval total;
+  if (!ns_rows(lp, row_dual, &out.d, &total)) return out;
+  out.rows_lo = total.lo();
+  out.term_lo.resize(lp.cols);
+  for (int j = 0; j < lp.cols; ++j)
+    out.term_lo[j] = Interval::min_product(out.d[j], lp.col_lo[j], lp.col_hi[j]);
+  out.col_lo = std::move(lp.col_lo);
+  out.col_hi = std::move(lp.col_hi);
+  out.ok = !undecided;
+  return out;
+}
+
+double safe_bound(const Model& m, const std::vector<Decision>& decisions,
+                  const Eigen::VectorXd& row_dual) {
+  const IntervalBound ib = interval_bound(m, decisions, row_dual);
+  if (ib.ok && ib.empty) return HUGE_VAL;
+  if (ib.ok) {
+    IntervalFlag::undecided() = false;
+    const double b = ib.sum_down();
+    if (!IntervalFlag::undecided()) return b;
+  }
+  return rational_safe_bound(m, decisions, row_dual);
+}
+
+namespace {
+
+// One sign of a Farkas ray: g = sign * A^T y and -sign * y^T (row side), y clamped so that the
+// row part is bounded below. False when an entry is not finite.
+template <class T>
+bool farkas_rows(const LpData<T>& lp, const Eigen::VectorXd& ray, int sign, std::vector<T>* g,
+                 T* total) {
+  g->assign(lp.cols, T(0));
+  *total = T(0);
+  for (size_t r = 0; r < lp.rows.size(); ++r) {
+    double y = sign * ray[static_cast<Eigen::Index>(r)];
+    if (!std::isfinite(y)) return false;
+    // -y s >= ... needs s bounded above when y > 0 and below when y < 0.
+    if (y > 0 && lp.row_hi_inf[r]) y = 0;
+    if (y < 0 && lp.row_lo_inf[r]) y = 0;
+    if (y == 0) continue;
+    const T yt(y);
+    for (const auto& [c, v] : lp.rows[r]) (*g)[c] += yt * v;
+    *total -= yt * (y > 0 ? lp.row_hi[r] : lp.row_lo[r]);
+  }
+  return true;
+}
+
+}  // namespace
+
+// Whether intervals prove the ray: min over the boxes of g^T x - y^T s > 0 for either sign.
+bool interval_infeasible(const Model& m, const std::vector<Decision>& decisions,
+                         const Eigen::VectorXd& ray) {
+  bool& undecided = IntervalFlag::undecided();
+  undecided = false;
+  const LpData<Interval> lp = build_lp<Interval>(m, decisions);
+  if (undecided) return false;
+  if (lp.empty) return true;
+  if (static_cast<size_t>(ray.size()) != lp.rows.size()) return false;
+  for (int sign : {1, -1}) {
+    std::vector<Interval> g;
+    Interval total;
+    if (!farkas_rows(lp, ray, sign, &g, &total)) return false;
+    double lo = total.lo();
+    for (int j = 0; j < lp.cols; ++j)
+      lo = Interval::add_down(lo, Interval::min_product(g[j], lp.col_lo[j], lp.col_hi[j]));
+    if (!undecided && lo > 0) return true;
+  }
+  return false;
+}
+
 double safe_infeasibility(const Model& m, const std::vector<Decision>& decisions,
                           const Eigen::VectorXd& ray) {
+  if (interval_infeasible(m, decisions, ray)) return HUGE_VAL;
+  return rational_safe_infeasibility(m, decisions, ray);
+}
+
+double rational_safe_infeasibility(const Model& m, const std::vector<Decision>& decisions,
+                                   const Eigen::VectorXd& ray) {
   const LpData<Q> lp = build_lp<Q>(m, decisions);
   if (lp.empty) return HUGE_VAL;
-  const size_t rows = lp.rows.size();
-  if (static_cast<size_t>(ray.size()) != rows) return -HUGE_VAL;
+  if (static_cast<size_t>(ray.size()) != lp.rows.size()) return -HUGE_VAL;
   // For either sign of the ray: 0 = y^T (A x - s) must be impossible over the boxes.
   for (int sign : {1, -1}) {
-    // Show min over boxes of g^T x - y^T s > 0, with y clamped so that -y^T s is bounded below.
-    std::vector<Q> g(lp.cols, Q(0));
-    Q total = 0;
-    for (size_t r = 0; r < rows; ++r) {
-      double y = sign * ray[static_cast<Eigen::Index>(r)];
-      if (!std::isfinite(y)) return -HUGE_VAL;
-      // -y s >= ... needs s bounded above when y > 0 and below when y < 0.
-      if (y > 0 && lp.row_hi_inf[r]) y = 0;
-      if (y < 0 && lp.row_lo_inf[r]) y = 0;
-      if (y == 0) continue;
-      const Q yq(y);
-      for (const auto& [c, v] : lp.rows[r]) g[c] += yq * v;
-      total -= yq * (y > 0 ? lp.row_hi[r] : lp.row_lo[r]);
-    }
+    std::vector<Q> g;
+    Q total;
+    if (!farkas_rows(lp, ray, sign, &g, &total)) return -HUGE_VAL;
     for (int j = 0; j < lp.cols; ++j) total += g[j] * (g[j] > 0 ? lp.col_lo[j] : lp.col_hi[j]);
     if (total > 0) return HUGE_VAL;
   }

@@ -11,6 +11,7 @@
 
 #include "formbench/lib/instance.h"
 #include "formbench/milp/dual_simplex.h"
+#include "interval.h"
 #include "model.h"
 
 namespace formbench::milp::detail {
@@ -21,6 +22,33 @@ namespace formbench::milp::detail {
 // row's finite side allows (Neumaier & Shcherbina 2004). Rounded down to a double.
 double safe_bound(const Model& m, const std::vector<Decision>& decisions,
                   const Eigen::VectorXd& row_dual);
+
+// safe_bound and safe_infeasibility try interval_bound / interval_infeasible first and use the
+// rational versions below only when the intervals cannot decide.
+double rational_safe_bound(const Model& m, const std::vector<Decision>& decisions,
+                           const Eigen::VectorXd& row_dual);
+double rational_safe_infeasibility(const Model& m, const std::vector<Decision>& decisions,
+                                   const Eigen::VectorXd& ray);
+// True when outward-rounded intervals prove the Farkas ray (false: not decided).
+bool interval_infeasible(const Model& m, const std::vector<Decision>& decisions,
+                         const Eigen::VectorXd& ray);
+
+// The Neumaier-Shcherbina bound of the node LP of decisions in outward-rounded interval
+// arithmetic (interval.h), term by term: a lower bound of the constant and row part, and per
+// column a lower bound of min over its box of d_j x_j, with the enclosures of d_j and of the
+// column's bounds. ok is false when the intervals could not decide something exact arithmetic
+// decides (then use the rational safe_bound); empty when the node's box is empty.
+struct IntervalBound {
+  bool ok = false;
+  bool empty = false;
+  double rows_lo = 0;           // offset + sum_r y_r * (chosen row side), rounded down
+  std::vector<double> term_lo;  // per column: min over [l_j, u_j] of d_j x_j, rounded down
+  std::vector<Interval> d, col_lo, col_hi;  // enclosures of d_j = 1 - (A^T y)_j and of the box
+  // rows_lo + sum of term_lo except column skip (-1: none) + extra, rounded down.
+  double sum_down(int skip = -1, double extra = 0) const;
+};
+IntervalBound interval_bound(const Model& m, const std::vector<Decision>& decisions,
+                             const Eigen::VectorXd& row_dual);
 
 // +infinity when the node LP is proven infeasible exactly (an empty box, or the Farkas ray
 // shows that y^T(Ax) cannot take the value y^T s requires), -infinity otherwise.

@@ -5,6 +5,7 @@
 #include <algorithm>
 
 #include "debug_solution.h"
+#include "exact.h"
 #include "heuristics.h"
 
 namespace formbench::milp::detail {
@@ -15,6 +16,16 @@ double round_down(const mpq_class& q) {
   double d = q.get_d();
   if (mpq_class(d) > q) d = std::nextafter(d, -HUGE_VAL);
   return d;
+}
+
+// Folds the closed part of tightening t (safe bound piece) into the safe bound.
+void keep_part(SearchState& st, const std::vector<Decision>& dec, const Decision& t, double piece) {
+  st.safe_bound = std::min(st.safe_bound, piece);
+  if (st.s.debug_solution) {
+    std::vector<Decision> part = dec;
+    part.push_back({Decision::kColumnBound, t.i, 1 - t.j, 0, t.v});
+    debug_prune(st, part, false, piece);
+  }
 }
 
 }  // namespace
@@ -42,8 +53,28 @@ std::vector<Decision> reduced_cost_tightening(SearchState& st, const std::vector
     }
   }
   if (out.empty() || !st.s.certify) return out;
-  // Exact Neumaier-Shcherbina bound of each closed part {x_c beyond the new bound}: the node's
-  // bound with column c's term taken at the new bound instead of its old one.
+  // The safe bound of each closed part {x_c beyond the new bound}: the node's
+  // Neumaier-Shcherbina bound with column c's box replaced by the closed part's, in intervals
+  // when they decide, else exactly.
+  const double need = u - st.prune_tolerance();
+  const IntervalBound ib = interval_bound(st.model, dec, node.dual);
+  if (ib.ok && !ib.empty) {
+    std::vector<Decision> kept;
+    for (const Decision& t : out) {
+      const int c = t.i;
+      if (t.j == 0 ? ib.d[c].hi() <= 0 : ib.d[c].lo() >= 0) continue;
+      IntervalFlag::undecided() = false;
+      const Interval lo = t.j == 0 ? Interval(t.v) : ib.col_lo[c];
+      const Interval hi = t.j == 0 ? ib.col_hi[c] : Interval(t.v);
+      const double piece = ib.sum_down(c, Interval::min_product(ib.d[c], lo, hi));
+      if (IntervalFlag::undecided() || piece < need) continue;
+      keep_part(st, dec, t, piece);
+      kept.push_back(t);
+    }
+    return kept;
+  }
+  // Exact Neumaier-Shcherbina bound of each closed part: the node's bound with column c's term
+  // taken at the new bound instead of its old one.
   using Q = mpq_class;
   const LpData<Q> lq = build_lp<Q>(st.model, dec);
   std::vector<Q> dq(lq.cols, Q(1));
@@ -60,7 +91,6 @@ std::vector<Decision> reduced_cost_tightening(SearchState& st, const std::vector
   }
   for (int c = 0; c < lq.cols; ++c) total += dq[c] * (dq[c] > 0 ? lq.col_lo[c] : lq.col_hi[c]);
   std::vector<Decision> kept;
-  const double need = u - st.prune_tolerance();
   for (const Decision& t : out) {
     const int c = t.i;
     const Q& dc = dq[c];
@@ -68,12 +98,7 @@ std::vector<Decision> reduced_cost_tightening(SearchState& st, const std::vector
     const Q old_term = dc * (dc > 0 ? lq.col_lo[c] : lq.col_hi[c]);
     const double piece = round_down(total - old_term + dc * Q(t.v));
     if (piece < need) continue;
-    st.safe_bound = std::min(st.safe_bound, piece);
-    if (st.s.debug_solution) {
-      std::vector<Decision> part = dec;
-      part.push_back({Decision::kColumnBound, c, 1 - t.j, 0, t.v});
-      debug_prune(st, part, false, piece);
-    }
+    keep_part(st, dec, t, piece);
     kept.push_back(t);
   }
   return kept;

@@ -11,3 +11,5 @@ pkg_check_modules(GMPXX_TEST REQUIRED IMPORTED_TARGET gmpxx)
 formbench_add_test(milp_search_parts_test search_parts_test.cc LIBS formbench::milp
   PkgConfig::GMPXX_TEST)
 formbench_add_test(milp_bench_milp_cli_test bench_milp_cli_test.cc LIBS formbench::milp)
+# interval_test compares the outward-rounded intervals of the safe bounds with GMP rationals.
+formbench_add_test(milp_interval_test interval_test.cc LIBS formbench::milp PkgConfig::GMPXX_TEST)

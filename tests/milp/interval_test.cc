@@ -1,0 +1,138 @@
+// Outward-rounded intervals (milp/src/interval.h) against GMP rationals: every operation's
+// result encloses the exact one, exact operations stay exact, and the interval safe bounds of
+// real branch-and-bound nodes (rect, star and E-scene instances, random dives) are never above
+// the rational Neumaier-Shcherbina bound and within 1e-9 of it; a Farkas ray the intervals
+// accept is accepted by the rationals too.
+#include <gmpxx.h>
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "formbench/lib/scene.h"
+#include "formbench/milp/instances.h"
+#include "milp/src/branching.h"
+#include "milp/src/exact.h"
+#include "milp/src/interval.h"
+#include "milp/src/node_lp.h"
+
+namespace formbench::milp::detail {
+namespace {
+
+bool encloses(const Interval& v, const mpq_class& exact) {
+  return mpq_class(v.lo()) <= exact && exact <= mpq_class(v.hi());
+}
+
+TEST(Interval, OperationsEncloseTheExactResult) {
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(-10, 10);
+  std::uniform_int_distribution<int> e(-40, 40);
+  for (int t = 0; t < 20000; ++t) {
+    const double a = std::ldexp(u(rng), e(rng)), b = std::ldexp(u(rng), e(rng));
+    const Interval x(a), y(b);
+    IntervalFlag::undecided() = false;
+    EXPECT_TRUE(encloses(x + y, mpq_class(a) + mpq_class(b)));
+    EXPECT_TRUE(encloses(x - y, mpq_class(a) - mpq_class(b)));
+    EXPECT_TRUE(encloses(x * y, mpq_class(a) * mpq_class(b)));
+    // Products and sums of enclosures enclose the products and sums of what they enclose.
+    const Interval xy = x * y, s = xy + x;
+    EXPECT_TRUE(encloses(
+        s * y - x, (mpq_class(a) * mpq_class(b) + mpq_class(a)) * mpq_class(b) - mpq_class(a)));
+    EXPECT_FALSE(IntervalFlag::undecided());
+    // At most one ulp wide per rounding.
+    const Interval p = x * y;
+    EXPECT_LE(p.hi(), std::nextafter(p.lo(), HUGE_VAL));
+  }
+  const Interval exact = Interval(0.5) + Interval(0.25) * Interval(4.0);
+  EXPECT_EQ(exact.lo(), 1.5);
+  EXPECT_EQ(exact.hi(), 1.5);
+}
+
+TEST(Interval, UndecidableComparisonsAndOverflowAreFlagged) {
+  IntervalFlag::undecided() = false;
+  const Interval third = Interval(1.0) * Interval(0.1);  // an exact product: degenerate
+  EXPECT_FALSE(third < Interval(0.1));
+  EXPECT_FALSE(IntervalFlag::undecided());
+  const Interval wide(1.0, 2.0);
+  EXPECT_TRUE(Interval(0.5) < wide);
+  EXPECT_FALSE(IntervalFlag::undecided());
+  (void)(Interval(1.5) < wide);
+  EXPECT_TRUE(IntervalFlag::undecided());
+  IntervalFlag::undecided() = false;
+  (void)(Interval(1e300) * Interval(1e300));
+  EXPECT_TRUE(IntervalFlag::undecided());
+}
+
+// Node LPs along random dives: decisions, LP status and duals (or Farkas rays).
+struct Node {
+  std::vector<Decision> dec;
+  LpStatus status;
+  Eigen::VectorXd dual;
+};
+
+std::vector<Node> random_dives(const Instance& inst, std::uint64_t seed, int dives) {
+  const Model m = make_model(inst);
+  std::mt19937_64 rng(seed);
+  std::vector<Node> out;
+  for (int d = 0; d < dives; ++d) {
+    std::vector<Decision> dec;
+    for (int depth = 0; depth < 30; ++depth) {
+      LpResult lp;
+      int rows = 0;
+      long it = 0;
+      const LpStatus st = solve_node_lp(m, dec, nullptr, 0, default_lp_settings(), &lp, &rows, &it);
+      out.push_back({dec, st, lp.row_dual});
+      if (st != LpStatus::kOptimal) break;
+      const Branching b = find_violation(m, dec, targets_of(m, lp.x), 1e-9);
+      if (b.i < 0) break;
+      const std::vector<Decision> ch = children_of(m, b);
+      dec.push_back(ch[std::uniform_int_distribution<size_t>(0, ch.size() - 1)(rng)]);
+    }
+  }
+  return out;
+}
+
+void check_instance(const Instance& inst, std::uint64_t seed, int* bounds, int* rays) {
+  const Model m = make_model(inst);
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> noise(0, 1e-3);
+  for (const Node& n : random_dives(inst, seed, 6)) {
+    if (n.status == LpStatus::kOptimal) {
+      // The LP's duals and a perturbed (suboptimal) copy.
+      for (int pert = 0; pert < 2; ++pert) {
+        Eigen::VectorXd y = n.dual;
+        if (pert)
+          for (Eigen::Index r = 0; r < y.size(); ++r) y[r] += noise(rng);
+        const double exact = rational_safe_bound(m, n.dec, y);
+        const IntervalBound ib = interval_bound(m, n.dec, y);
+        ASSERT_TRUE(ib.ok);
+        IntervalFlag::undecided() = false;
+        const double lo = ib.sum_down();
+        ASSERT_FALSE(IntervalFlag::undecided());
+        EXPECT_LE(lo, exact);
+        EXPECT_GE(lo, exact - 1e-9 * (1 + std::fabs(exact)));
+        EXPECT_EQ(safe_bound(m, n.dec, y), lo);
+        ++*bounds;
+      }
+    } else if (n.status == LpStatus::kInfeasible && n.dual.size() > 0) {
+      if (interval_infeasible(m, n.dec, n.dual)) {
+        EXPECT_EQ(rational_safe_infeasibility(m, n.dec, n.dual), HUGE_VAL);
+        ++*rays;
+      }
+    }
+  }
+}
+
+TEST(Interval, SafeBoundsOfRealNodesMatchTheRationalOnes) {
+  int bounds = 0, rays = 0;
+  for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+    check_instance(benchmark_instance(InstanceShape::kRectangles, 12, seed), seed, &bounds, &rays);
+    check_instance(benchmark_instance(InstanceShape::kStar, 10, seed), seed, &bounds, &rays);
+    check_instance(scene_instance(generate_scene(static_cast<Env>(1 + seed % 5), 10, seed)), seed,
+                   &bounds, &rays);
+  }
+  EXPECT_GT(bounds, 200);
+  EXPECT_GT(rays, 0);
+}
+
+}  // namespace
+}  // namespace formbench::milp::detail
