@@ -24,6 +24,12 @@ double pair_violation(const Model& m, Vec2 qi, Vec2 qj) {
   return m.spacing - apart;
 }
 
+// Robot i's region disjunction when q_i lies outside F (i < 0 otherwise). With holes, the
+// small disjunctions first: outer pieces, then the edges of a hole piece q_i is strictly
+// inside; the pieces of F only when neither applies. hole_fixed: robot i's row of flags.
+Branching region_branching(const Model& m, const std::vector<Vec2>& q, int i, bool outer_fixed,
+                           const char* hole_fixed, double tol);
+
 }  // namespace
 
 double region_violation(const Region& r, Vec2 q) {
@@ -58,6 +64,35 @@ bool decision_holds(const Model& m, const Decision& d, const std::vector<Vec2>& 
   return dot(m.facets[d.k], q[d.i] - q[d.j]) >= m.spacing - tol;
 }
 
+namespace {
+
+Branching region_branching(const Model& m, const std::vector<Vec2>& q, int i, bool outer_fixed,
+                           const char* hole_fixed, double tol) {
+  Branching b;
+  double v = HUGE_VAL;
+  for (const Region& r : m.regions) v = std::min(v, region_violation(r, q[i]));
+  if (!(v > tol)) return b;
+  b.amount = v;
+  b.kind = Decision::kRegion;
+  b.i = i;
+  if (m.outer_pieces.empty()) return b;
+  double vo = HUGE_VAL;
+  for (const Region& r : m.outer_pieces) vo = std::min(vo, region_violation(r, q[i]));
+  if (vo > tol && !outer_fixed) {
+    b.kind = Decision::kOuter;
+    return b;
+  }
+  for (size_t h = 0; h < m.hole_pieces.size(); ++h)
+    if (!hole_fixed[h] && inside_depth(m.hole_pieces[h], q[i]) > tol) {
+      b.kind = Decision::kHoleEdge;
+      b.k = static_cast<int>(h);
+      break;
+    }
+  return b;
+}
+
+}  // namespace
+
 Branching find_violation(const Model& m, const std::vector<Decision>& dec,
                          const std::vector<Vec2>& q, double tol) {
   const size_t nh = m.hole_pieces.size();
@@ -76,31 +111,13 @@ Branching find_violation(const Model& m, const std::vector<Decision>& dec,
   Branching b;
   for (int i = 0; i < m.n; ++i) {
     if (region_fixed[i]) continue;
-    double v = HUGE_VAL;
-    for (const Region& r : m.regions) v = std::min(v, region_violation(r, q[i]));
-    if (v > tol) {
-      ++b.count;
-      if (b.kind == Decision::kSpacing || b.i < 0 || v > b.amount) {
-        b.amount = v;
-        b.kind = Decision::kRegion;
-        b.i = i;
-        // With holes, prefer the small disjunctions: outer pieces, then the edges of a hole
-        // piece q_i is strictly inside; the pieces of F only when neither applies.
-        if (!m.outer_pieces.empty()) {
-          double vo = HUGE_VAL;
-          for (const Region& r : m.outer_pieces) vo = std::min(vo, region_violation(r, q[i]));
-          if (vo > tol && !outer_fixed[i]) {
-            b.kind = Decision::kOuter;
-          } else {
-            for (size_t h = 0; h < nh; ++h)
-              if (!hole_fixed[i * nh + h] && inside_depth(m.hole_pieces[h], q[i]) > tol) {
-                b.kind = Decision::kHoleEdge;
-                b.k = static_cast<int>(h);
-                break;
-              }
-          }
-        }
-      }
+    const Branching r = region_branching(m, q, i, outer_fixed[i], hole_fixed.data() + i * nh, tol);
+    if (r.i < 0) continue;
+    ++b.count;
+    if (b.kind == Decision::kSpacing || b.i < 0 || r.amount > b.amount) {
+      const int count = b.count;
+      b = r;
+      b.count = count;
     }
   }
   for (int i = 0; i < m.n; ++i)
@@ -137,30 +154,102 @@ std::vector<PairViolation> violated_pairs(const Model& m, const std::vector<Deci
   return cand;
 }
 
-void strong_branching(SearchState& st, const std::vector<Decision>& dec, const OpenNode& node,
-                      const std::vector<Vec2>& q, Branching* b) {
-  const std::vector<PairViolation> cand =
-      violated_pairs(st.model, dec, q, st.s.feasibility_tolerance);
-  const size_t limit =
-      std::min<size_t>(cand.size(), static_cast<size_t>(st.s.strong_branching_candidates));
-  double best_score = -HUGE_VAL;
-  for (size_t c = 0; c < limit; ++c) {
-    double score = HUGE_VAL;
-    for (int k = 0; k < static_cast<int>(st.model.facets.size()); ++k) {
-      std::vector<Decision> cdec = dec;
-      cdec.push_back({Decision::kSpacing, cand[c].i, cand[c].j, k});
-      LpResult lp;
-      int rows = 0;
-      if (solve_node_lp(st.model, cdec, &node.basis, node.rows, st.s.lp, &lp, &rows,
-                        &st.lp_iterations) == LpStatus::kOptimal)
-        score = std::min(score, lp.objective);
-    }
-    if (score > best_score) {
-      best_score = score;
-      b->i = cand[c].i;
-      b->j = cand[c].j;
-    }
+namespace {
+
+// Up to limit region candidates (most violated robots first) and limit spacing candidates
+// (most violated pairs first) of the node with decisions dec at point q.
+std::vector<Branching> candidates(const Model& m, const std::vector<Decision>& dec,
+                                  const std::vector<Vec2>& q, double tol, size_t limit) {
+  const size_t nh = m.hole_pieces.size();
+  std::vector<char> region_fixed(m.n, 0), outer_fixed(m.n, 0), hole_fixed(m.n * nh, 0);
+  for (const Decision& d : dec) {
+    if (d.kind == Decision::kRegion)
+      region_fixed[d.i] = 1;
+    else if (d.kind == Decision::kOuter)
+      outer_fixed[d.i] = 1;
+    else if (d.kind == Decision::kHoleEdge)
+      hole_fixed[d.i * nh + d.k] = 1;
   }
+  std::vector<Branching> regions;
+  for (int i = 0; i < m.n; ++i) {
+    if (region_fixed[i]) continue;
+    const Branching r = region_branching(m, q, i, outer_fixed[i], hole_fixed.data() + i * nh, tol);
+    if (r.i >= 0) regions.push_back(r);
+  }
+  std::stable_sort(regions.begin(), regions.end(),
+                   [](const Branching& a, const Branching& c) { return a.amount > c.amount; });
+  if (regions.size() > limit) regions.resize(limit);
+  const std::vector<PairViolation> pairs = violated_pairs(m, dec, q, tol);
+  for (size_t c = 0; c < pairs.size() && c < limit; ++c) {
+    Branching b;
+    b.amount = pairs[c].amount;
+    b.kind = Decision::kSpacing;
+    b.i = pairs[c].i;
+    b.j = pairs[c].j;
+    regions.push_back(b);
+  }
+  return regions;
+}
+
+}  // namespace
+
+std::vector<ChildLp> solve_children(SearchState& st, const std::vector<Decision>& base,
+                                    const OpenNode& node, const Branching& b) {
+  std::vector<ChildLp> out;
+  for (const Decision& c : children_of(st.model, b)) {
+    ChildLp ch;
+    ch.decision = c;
+    std::vector<Decision> cdec = base;
+    cdec.push_back(c);
+    ch.status = solve_node_lp(st.model, cdec, &node.basis, node.rows, st.s.lp, &ch.lp, &ch.rows,
+                              &st.lp_iterations);
+    out.push_back(std::move(ch));
+  }
+  return out;
+}
+
+double estimated_subtrees(const SearchState& st, const OpenNode& node,
+                          const std::vector<ChildLp>& children) {
+  const double inc = st.incumbent.value;
+  const double gap = inc < HUGE_VAL ? std::max(inc - node.bound, 1e-9)
+                                    : std::max(1e-2 * std::fabs(node.bound), 1e-6);
+  double cost = 0;
+  for (const ChildLp& c : children) {
+    if (c.status == LpStatus::kInfeasible) continue;
+    if (c.status != LpStatus::kOptimal) {
+      cost += 1e6;
+      continue;
+    }
+    if (inc < HUGE_VAL && c.lp.objective >= inc - st.prune_tolerance()) continue;
+    const double delta = std::max(c.lp.objective - node.bound, 0.0);
+    cost += std::min(1e6, gap / std::max(delta, 1e-6 * gap));
+  }
+  return cost;
+}
+
+BranchChoice choose_branching(SearchState& st, const std::vector<Decision>& base,
+                              const OpenNode& node, const std::vector<Vec2>& q,
+                              const Branching& first) {
+  BranchChoice best;
+  best.b = first;
+  const size_t limit = static_cast<size_t>(st.s.strong_branching_candidates);
+  if (limit <= 1) {
+    best.children = solve_children(st, base, node, first);
+    return best;
+  }
+  double best_cost = HUGE_VAL;
+  for (const Branching& b : candidates(st.model, base, q, st.s.feasibility_tolerance, limit)) {
+    std::vector<ChildLp> ch = solve_children(st, base, node, b);
+    const double cost = estimated_subtrees(st, node, ch);
+    if (cost < best_cost) {
+      best_cost = cost;
+      best.b = b;
+      best.children = std::move(ch);
+    }
+    if (cost == 0) break;  // every child closes
+  }
+  if (best.children.empty()) best.children = solve_children(st, base, node, first);
+  return best;
 }
 
 std::vector<Decision> children_of(const Model& m, const Branching& b) {

@@ -41,11 +41,39 @@ struct PairViolation {
 std::vector<PairViolation> violated_pairs(const Model& m, const std::vector<Decision>& dec,
                                           const std::vector<Vec2>& q, double tol);
 
-// Strong branching at a spacing branching: among the Settings::strong_branching_candidates most
-// violated pairs, the one whose weakest child has the highest bound (ties: the most violated).
-// Updates b's pair.
-void strong_branching(SearchState& st, const std::vector<Decision>& dec, const OpenNode& node,
-                      const std::vector<Vec2>& q, Branching* b);
+// A child of a branching with its LP (solved warm from the parent).
+struct ChildLp {
+  Decision decision;
+  LpStatus status = LpStatus::kNumericalTrouble;
+  LpResult lp;
+  int rows = 0;
+};
+
+// The children of branching b at the open node (decisions base: the node's path plus its
+// bound tightenings), each LP solved.
+std::vector<ChildLp> solve_children(SearchState& st, const std::vector<Decision>& base,
+                                    const OpenNode& node, const Branching& b);
+
+// How many subtrees a branching is expected to leave, from its children's bounds: a child
+// that closes (infeasible, or bound at the incumbent) counts 0, an open child gap / delta with
+// delta its bound's rise over the parent (capped at 1e6), so a child that keeps the parent's
+// bound costs far more than one that goes half way to the incumbent. Sees through multi-way
+// splits where the weakest child alone (the old score) or a two-way product cannot.
+double estimated_subtrees(const SearchState& st, const OpenNode& node,
+                          const std::vector<ChildLp>& children);
+
+// The branching chosen at an open node and its children's LPs. Strong branching
+// (Settings::strong_branching_candidates > 1): up to that many region candidates (robots
+// outside F, most violated first) and as many spacing candidates (most violated pairs) are
+// tried and the one with the fewest estimated subtrees is taken (ties: the earlier
+// candidate); otherwise first (find_violation's choice).
+struct BranchChoice {
+  Branching b;
+  std::vector<ChildLp> children;
+};
+BranchChoice choose_branching(SearchState& st, const std::vector<Decision>& base,
+                              const OpenNode& node, const std::vector<Vec2>& q,
+                              const Branching& first);
 
 // The children's decisions of branching b.
 std::vector<Decision> children_of(const Model& m, const Branching& b);

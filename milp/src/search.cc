@@ -91,23 +91,20 @@ bool BranchAndBound::admit(long id, const std::vector<Decision>& dec, LpResult& 
 
 void BranchAndBound::branch(long id, const std::vector<Decision>& dec, const OpenNode& node) {
   const std::vector<Vec2> q = targets_of(st_.model, node.x);
-  Branching b = find_violation(st_.model, dec, q, st_.s.feasibility_tolerance);
-  if (b.kind == Decision::kSpacing && st_.s.strong_branching_candidates > 1)
-    strong_branching(st_, dec, node, q, &b);
+  const Branching first = find_violation(st_.model, dec, q, st_.s.feasibility_tolerance);
   const std::vector<Decision> tightened = reduced_cost_tightening(st_, dec, node);
+  std::vector<Decision> base = dec;
+  base.insert(base.end(), tightened.begin(), tightened.end());
+  BranchChoice choice = choose_branching(st_, base, node, q, first);
   long best_child = -1;
-  for (const Decision& c : children_of(st_.model, b)) {
-    std::vector<Decision> own = {c};
+  for (ChildLp& c : choice.children) {
+    std::vector<Decision> own = {c.decision};
     own.insert(own.end(), tightened.begin(), tightened.end());
     std::vector<Decision> cdec = dec;
     cdec.insert(cdec.end(), own.begin(), own.end());
     const long cid = st_.add_record(id, std::move(own));
     ++st_.nodes;
-    LpResult lp;
-    int rows = 0;
-    const LpStatus status = solve_node_lp(st_.model, cdec, &node.basis, node.rows, st_.s.lp, &lp,
-                                          &rows, &st_.lp_iterations);
-    if (!admit(cid, cdec, lp, status, rows)) continue;
+    if (!admit(cid, cdec, c.lp, c.status, c.rows)) continue;
     const OpenNode& on = *st_.open[cid];
     if (best_child < 0 || on.bound < st_.open[best_child]->bound - 1e-12 ||
         (on.bound <= st_.open[best_child]->bound + 1e-12 &&
