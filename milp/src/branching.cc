@@ -194,7 +194,8 @@ std::vector<Branching> candidates(const Model& m, const std::vector<Decision>& d
 }  // namespace
 
 std::vector<ChildLp> solve_children(SearchState& st, const std::vector<Decision>& base,
-                                    const OpenNode& node, const Branching& b) {
+                                    const OpenNode& node, const Branching& b,
+                                    const BasisFactor* factor) {
   std::vector<ChildLp> out;
   for (const Decision& c : children_of(st.model, b)) {
     ChildLp ch;
@@ -202,7 +203,7 @@ std::vector<ChildLp> solve_children(SearchState& st, const std::vector<Decision>
     std::vector<Decision> cdec = base;
     cdec.push_back(c);
     ch.status = solve_node_lp(st.model, cdec, &node.basis, node.rows, st.s.lp, &ch.lp, &ch.rows,
-                              &st.lp_iterations);
+                              &st.lp_iterations, factor);
     out.push_back(std::move(ch));
   }
   return out;
@@ -232,14 +233,16 @@ BranchChoice choose_branching(SearchState& st, const std::vector<Decision>& base
                               const Branching& first) {
   BranchChoice best;
   best.b = first;
+  BasisFactor f;
+  const BasisFactor* factor = factor_node(st.model, base, node.basis, st.s.lp, &f) ? &f : nullptr;
   const size_t limit = static_cast<size_t>(st.s.strong_branching_candidates);
   if (limit <= 1) {
-    best.children = solve_children(st, base, node, first);
+    best.children = solve_children(st, base, node, first, factor);
     return best;
   }
   double best_cost = HUGE_VAL;
   for (const Branching& b : candidates(st.model, base, q, st.s.feasibility_tolerance, limit)) {
-    std::vector<ChildLp> ch = solve_children(st, base, node, b);
+    std::vector<ChildLp> ch = solve_children(st, base, node, b, factor);
     const double cost = estimated_subtrees(st, node, ch);
     if (cost < best_cost) {
       best_cost = cost;
@@ -248,7 +251,7 @@ BranchChoice choose_branching(SearchState& st, const std::vector<Decision>& base
     }
     if (cost == 0) break;  // every child closes
   }
-  if (best.children.empty()) best.children = solve_children(st, base, node, first);
+  if (best.children.empty()) best.children = solve_children(st, base, node, first, factor);
   return best;
 }
 

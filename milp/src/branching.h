@@ -50,9 +50,10 @@ struct ChildLp {
 };
 
 // The children of branching b at the open node (decisions base: the node's path plus its
-// bound tightenings), each LP solved.
+// bound tightenings), each LP solved (from the node's factored basis when factor is given).
 std::vector<ChildLp> solve_children(SearchState& st, const std::vector<Decision>& base,
-                                    const OpenNode& node, const Branching& b);
+                                    const OpenNode& node, const Branching& b,
+                                    const BasisFactor* factor = nullptr);
 
 // How many subtrees a branching is expected to leave, from its children's bounds: a child
 // that closes (infeasible, or bound at the incumbent) counts 0, an open child gap / delta with

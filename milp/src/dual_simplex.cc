@@ -35,10 +35,11 @@ class Solver {
     }
   }
 
-  LpResult run(const Basis* warm) {
+  LpResult run(const Basis* warm, const BasisFactor* parent = nullptr) {
     LpResult res;
     bool ok = false;
-    if (warm && static_cast<int>(warm->size()) == n_ + m_) ok = install(*warm);
+    if (warm && static_cast<int>(warm->size()) == n_ + m_)
+      ok = parent && extends(*warm, *parent) ? install_extended(*warm, *parent) : install(*warm);
     if (!ok) {
       Basis cold(n_ + m_, VarStatus::kAtLower);
       for (int r = 0; r < m_; ++r) cold[n_ + r] = VarStatus::kBasic;
@@ -181,6 +182,19 @@ class Solver {
     }
   }
 
+  // Factors the basis b (no other checks); B^-1 into out.
+  bool factor_only(const Basis& b, BasisFactor* out) {
+    status_ = b;
+    head_.clear();
+    for (int j = 0; j < n_ + m_; ++j)
+      if (status_[j] == VarStatus::kBasic) head_.push_back(j);
+    if (static_cast<int>(head_.size()) != m_ || !factor()) return false;
+    out->basis = b;
+    out->binv = binv_;
+    out->rows = m_;
+    return true;
+  }
+
  private:
   Eigen::VectorXd column(int j) const {
     if (j < n_) return p_.a.col(j);
@@ -193,25 +207,36 @@ class Solver {
   }
   double value(int j) const { return status_[j] == VarStatus::kAtUpper ? hi_[j] : lo_[j]; }
 
-  // Installs a basis: exactly m basic variables, finite bounds on the nonbasic ones, and a
-  // nonsingular B. Returns false otherwise.
-  bool install(const Basis& b) {
+  // Whether warm is factor's basis with rows appended whose logicals are basic.
+  bool extends(const Basis& warm, const BasisFactor& f) const {
+    if (f.rows > m_ || static_cast<int>(f.basis.size()) != n_ + f.rows || f.binv.rows() != f.rows)
+      return false;
+    for (int j = 0; j < n_ + f.rows; ++j)
+      if ((warm[j] == VarStatus::kBasic) != (f.basis[j] == VarStatus::kBasic)) return false;
+    for (int j = n_ + f.rows; j < n_ + m_; ++j)
+      if (warm[j] != VarStatus::kBasic) return false;
+    return true;
+  }
+
+  // Nonbasic variables at a finite bound (flipped when the stated one is infinite); false if
+  // neither is finite. Builds head_ (basic variables in index order).
+  bool set_statuses(const Basis& b) {
     status_ = b;
     head_.clear();
     for (int j = 0; j < n_ + m_; ++j) {
       if (status_[j] == VarStatus::kBasic) {
         head_.push_back(j);
       } else if (!std::isfinite(value(j))) {
-        // A nonbasic variable must sit at a finite bound; take the other one if it is finite.
         status_[j] = status_[j] == VarStatus::kAtLower ? VarStatus::kAtUpper : VarStatus::kAtLower;
         if (!std::isfinite(value(j))) return false;
       }
     }
-    if (static_cast<int>(head_.size()) != m_) return false;
-    if (!factor()) return false;
-    compute_duals();
-    // Logicals with one infinite bound cannot be flipped: the basis must already be dual
-    // feasible for them.
+    return static_cast<int>(head_.size()) == m_;
+  }
+
+  // Logicals with one infinite bound cannot be flipped: the basis must already be dual
+  // feasible for them.
+  bool logicals_dual_feasible() const {
     for (int j = n_; j < n_ + m_; ++j) {
       if (status_[j] == VarStatus::kBasic) continue;
       const bool wrong = status_[j] == VarStatus::kAtLower ? d_[j] < -s_.dual_feasibility_tolerance
@@ -219,6 +244,34 @@ class Solver {
       if (wrong && !(std::isfinite(lo_[j]) && std::isfinite(hi_[j]))) return false;
     }
     return true;
+  }
+
+  // Installs factor's basis extended by appended rows with basic logicals: B^-1 by blocks.
+  bool install_extended(const Basis& b, const BasisFactor& f) {
+    if (!set_statuses(b)) return false;
+    const int m0 = f.rows;
+    binv_.setZero(m_, m_);
+    binv_.topLeftCorner(m0, m0) = f.binv;
+    for (int t = m0; t < m_; ++t) {
+      // Row t's entries on the old basic variables (logicals have none), times B^-1.
+      for (int q = 0; q < m0; ++q) {
+        const int v = head_[q];
+        if (v >= n_) continue;
+        const double a = p_.a(t, v);
+        if (a != 0.0) binv_.row(t).head(m0) += a * f.binv.row(q);
+      }
+      binv_(t, t) = -1.0;
+    }
+    compute_duals();
+    return logicals_dual_feasible();
+  }
+
+  // Installs a basis: exactly m basic variables, finite bounds on the nonbasic ones, and a
+  // nonsingular B. Returns false otherwise.
+  bool install(const Basis& b) {
+    if (!set_statuses(b) || !factor()) return false;
+    compute_duals();
+    return logicals_dual_feasible();
   }
 
   // B^-1 from the block structure of the basis: with S the basic columns and R1 the rows whose
@@ -337,6 +390,20 @@ class Solver {
 LpResult solve_lp(const LpProblem& problem, const Basis* warm_start, const LpSettings& settings) {
   Solver solver(problem, settings);
   return solver.run(warm_start);
+}
+
+LpResult solve_lp(const LpProblem& problem, const Basis* warm_start, const LpSettings& settings,
+                  const BasisFactor* factor) {
+  Solver solver(problem, settings);
+  return solver.run(warm_start, factor);
+}
+
+bool factor_basis(const LpProblem& problem, const Basis& basis, const LpSettings& settings,
+                  BasisFactor* out) {
+  *out = BasisFactor{};
+  if (static_cast<int>(basis.size()) != problem.num_cols() + problem.num_rows()) return false;
+  Solver solver(problem, settings);
+  return solver.factor_only(basis, out);
 }
 
 }  // namespace formbench::milp

@@ -32,7 +32,7 @@ std::vector<Vec2> targets_of(const Model& m, const Eigen::VectorXd& x) {
 
 LpStatus solve_node_lp(const Model& m, const std::vector<Decision>& dec, const Basis* parent,
                        int parent_rows, const LpSettings& lps, LpResult* out, int* rows,
-                       long* iterations) {
+                       long* iterations, const BasisFactor* factor) {
   const LpData<double> data = build_lp<double>(m, dec);
   *rows = static_cast<int>(data.rows.size());
   if (data.empty) {
@@ -43,7 +43,7 @@ LpStatus solve_node_lp(const Model& m, const std::vector<Decision>& dec, const B
   const LpProblem p = to_dense(data);
   Basis warm;
   if (parent) warm = extend_basis(*parent, data.cols, parent_rows, *rows);
-  *out = solve_lp(p, parent ? &warm : nullptr, lps);
+  *out = solve_lp(p, parent ? &warm : nullptr, lps, parent ? factor : nullptr);
   if (out->status == LpStatus::kNumericalTrouble || out->status == LpStatus::kIterationLimit) {
     *iterations += out->iterations;
     *out = solve_lp(p, nullptr, lps);  // cold retry
@@ -51,6 +51,13 @@ LpStatus solve_node_lp(const Model& m, const std::vector<Decision>& dec, const B
   *iterations += out->iterations;
   if (out->status == LpStatus::kOptimal) out->objective += data.offset;
   return out->status;
+}
+
+bool factor_node(const Model& m, const std::vector<Decision>& dec, const Basis& basis,
+                 const LpSettings& lps, BasisFactor* out) {
+  const LpData<double> data = build_lp<double>(m, dec);
+  if (data.empty) return false;
+  return factor_basis(to_dense(data), basis, lps, out);
 }
 
 }  // namespace formbench::milp::detail

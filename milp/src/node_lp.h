@@ -19,8 +19,15 @@ std::vector<Vec2> targets_of(const Model& m, const Eigen::VectorXd& x);
 // return *out holds the node's LP (objective includes the constant offset) and *rows its row
 // count; kInfeasible also for empty boxes (then out->row_dual is empty). LP iterations are
 // added to *iterations. A failed warm solve is retried cold.
+// With factor (the parent's factored basis, factor_node), the warm start needs no
+// factorisation.
 LpStatus solve_node_lp(const Model& m, const std::vector<Decision>& dec, const Basis* parent,
                        int parent_rows, const LpSettings& lps, LpResult* out, int* rows,
-                       long* iterations);
+                       long* iterations, const BasisFactor* factor = nullptr);
+
+// The factored basis of the node LP of decisions dec (false: singular), to solve its
+// children from.
+bool factor_node(const Model& m, const std::vector<Decision>& dec, const Basis& basis,
+                 const LpSettings& lps, BasisFactor* out);
 
 }  // namespace formbench::milp::detail

@@ -105,6 +105,41 @@ TEST(DualSimplex, WarmStartsAfterBoundChangesAndAddedRowsMatchColdSolves) {
   }
 }
 
+// Warm starts from the parent's factored basis (BasisFactor: B^-1 extended by blocks for the
+// appended rows) against cold solves, with bound changes and one or two appended rows.
+TEST(DualSimplex, WarmStartsFromAFactoredParentBasisMatchColdSolves) {
+  Rng rng(17);
+  int used = 0;
+  for (int t = 0; t < 100; ++t) {
+    SCOPED_TRACE("lp " + std::to_string(t));
+    LpProblem p = random_lp(rng, 6, 12);
+    const LpResult first = solve_lp(p, nullptr);
+    ASSERT_EQ(first.status, LpStatus::kOptimal);
+    BasisFactor f;
+    ASSERT_TRUE(factor_basis(p, first.basis, default_lp_settings(), &f));
+    const int j = static_cast<int>(rng.uniform_int(0, 11));
+    p.col_upper[j] = std::max(p.col_lower[j], first.x[j] - 0.05);
+    const int added = 1 + t % 2;
+    p.a.conservativeResize(6 + added, Eigen::NoChange);
+    p.row_lower.conservativeResize(6 + added);
+    p.row_upper.conservativeResize(6 + added);
+    for (int r = 6; r < 6 + added; ++r) {
+      for (int c = 0; c < 12; ++c) p.a(r, c) = rng.uniform(-1, 1);
+      p.row_lower[r] = p.a.row(r).dot(first.x) + 0.01;
+      p.row_upper[r] = HUGE_VAL;
+    }
+    const Basis warm = extend_basis(first.basis, 12, 6, 6 + added);
+    const LpResult w = solve_lp(p, &warm, default_lp_settings(), &f), c = solve_lp(p, nullptr);
+    ASSERT_EQ(w.status, c.status);
+    if (c.status == LpStatus::kOptimal) {
+      EXPECT_NEAR(w.objective, c.objective, 1e-9);
+      expect_kkt(p, w);
+      ++used;
+    }
+  }
+  EXPECT_GT(used, 30);
+}
+
 TEST(DualSimplex, InfeasibleLpsComeWithAValidFarkasRay) {
   Rng rng(3);
   int seen = 0;

@@ -55,6 +55,20 @@ struct LpResult {
   int iterations = 0;
 };
 
+// A basis of an LP together with its inverse B^-1, to warm-start many LPs that extend that LP
+// (the children of a branch-and-bound node: changed column bounds, appended rows whose
+// logicals are basic) without refactoring: B^-1 of the extended basis is the block
+// [B^-1 0; a_B^T B^-1 -I] for the appended rows a.
+struct BasisFactor {
+  Basis basis;
+  Eigen::MatrixXd binv;  // rows x rows; empty when the basis could not be factored
+  int rows = 0;
+};
+
+// Factors basis (of problem's size) into *out; false when it is not a valid nonsingular basis.
+bool factor_basis(const LpProblem& problem, const Basis& basis, const LpSettings& settings,
+                  BasisFactor* out);
+
 // Solves problem by the bounded dual simplex. When warm_start holds a basis of the right size
 // (rows appended since it was taken are made basic by extend_basis), it is the start; a basis
 // that is singular or not dual feasible falls back to the slack basis, which always is, since
@@ -63,6 +77,10 @@ struct LpResult {
 // this exactly). The result is deterministic.
 LpResult solve_lp(const LpProblem& problem, const Basis* warm_start,
                   const LpSettings& settings = default_lp_settings());
+// As above; when factor holds the factored basis of problem's first factor->rows rows and
+// warm_start is that basis extended (extend_basis), the start needs no factorisation.
+LpResult solve_lp(const LpProblem& problem, const Basis* warm_start, const LpSettings& settings,
+                  const BasisFactor* factor);
 
 // The basis of an LP with the same columns and old_rows rows, extended to new_rows rows by
 // making the appended rows' logicals basic (which keeps a dual feasible basis dual feasible).
