@@ -2,9 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#if defined(__GLIBC__)
-#include <malloc.h>
-#endif
 
 #include <gmpxx.h>
 
@@ -157,26 +154,8 @@ Model make_model(const Instance& inst, int k_facets) {
 
 }  // namespace detail
 
-namespace {
-// The search allocates and frees many small dense matrices; with glibc's default thresholds
-// each free near the top of the heap returns memory to the kernel (brk, TLB flushes) and the
-// next allocation faults it back in (issue 13: 0.62 s of system time in a 1.75 s run). Raising
-// the trim and mmap thresholds once keeps that memory in the process.
-void keep_freed_memory() {
-#if defined(__GLIBC__)
-  static const bool done = [] {
-    mallopt(M_TRIM_THRESHOLD, 512 << 20);
-    mallopt(M_MMAP_THRESHOLD, 64 << 20);
-    return true;
-  }();
-  (void)done;
-#endif
-}
-}  // namespace
-
 FormationResult closest_balanced_formation(const Instance& instance, const Settings& settings) {
   const detail::Clock clock;
-  keep_freed_memory();
   FormationResult res;
   try {
     validate_settings(settings);
