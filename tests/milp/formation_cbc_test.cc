@@ -5,6 +5,8 @@
 // A seed where CBC's default settings are wrong is checked separately below.
 #include <gtest/gtest.h>
 
+#include "formbench/lib/instance.h"
+#include "formbench/lib/scene.h"
 #include "formbench/milp/cbc.h"
 #include "formbench/milp/formation.h"
 #include "formbench/milp/instances.h"
@@ -13,12 +15,8 @@
 namespace formbench::milp {
 namespace {
 
-void compare_with_cbc(InstanceShape shape, int n, int count, std::uint64_t first_seed) {
-  for (int k = 0; k < count; ++k) {
-    const std::uint64_t seed = first_seed + static_cast<std::uint64_t>(k);
-    SCOPED_TRACE("shape " + std::to_string(static_cast<int>(shape)) + " N " + std::to_string(n) +
-                 " seed " + std::to_string(seed));
-    const Instance inst = benchmark_instance(shape, n, seed);
+void compare_one(const Instance& inst) {
+  {
     const FormationResult r = closest_balanced_formation(inst);
     CbcResult c = solve_with_cbc(inst, 120);
     ASSERT_TRUE(c.ran) << c.message;
@@ -39,6 +37,15 @@ void compare_with_cbc(InstanceShape shape, int n, int count, std::uint64_t first
   }
 }
 
+void compare_with_cbc(InstanceShape shape, int n, int count, std::uint64_t first_seed) {
+  for (int k = 0; k < count; ++k) {
+    const std::uint64_t seed = first_seed + static_cast<std::uint64_t>(k);
+    SCOPED_TRACE("shape " + std::to_string(static_cast<int>(shape)) + " N " + std::to_string(n) +
+                 " seed " + std::to_string(seed));
+    compare_one(benchmark_instance(shape, n, seed));
+  }
+}
+
 TEST(FormationVsCbc, RectanglesN3) { compare_with_cbc(InstanceShape::kRectangles, 3, 110, 1000); }
 TEST(FormationVsCbc, RectanglesN5) { compare_with_cbc(InstanceShape::kRectangles, 5, 65, 2000); }
 TEST(FormationVsCbc, RectanglesN10) { compare_with_cbc(InstanceShape::kRectangles, 10, 25, 3000); }
@@ -46,6 +53,15 @@ TEST(FormationVsCbc, RectanglesN15) { compare_with_cbc(InstanceShape::kRectangle
 TEST(FormationVsCbc, RectanglesN20) { compare_with_cbc(InstanceShape::kRectangles, 20, 1, 5000); }
 TEST(FormationVsCbc, StarWithCavitiesN3) { compare_with_cbc(InstanceShape::kStar, 3, 6, 6000); }
 TEST(FormationVsCbc, StarWithCavitiesN5) { compare_with_cbc(InstanceShape::kStar, 5, 3, 7000); }
+
+// E1-E5 scenes from the robots' start positions (robots far outside F, general polygons:
+// strong branching over region and spacing candidates), one per environment.
+TEST(FormationVsCbc, SceneE1ToE5N6) {
+  for (int e = 1; e <= 5; ++e) {
+    SCOPED_TRACE("E" + std::to_string(e));
+    compare_one(scene_instance(generate_scene(static_cast<Env>(e), 6, static_cast<unsigned>(e))));
+  }
+}
 
 TEST(FormationVsCbc, CbcDefaultPreprocessingIsSuboptimalOnSeed3023) {
   // Documents the one disagreement seen: formbench's certified optimum is lower than what CBC

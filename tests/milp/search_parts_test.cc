@@ -71,6 +71,29 @@ TEST(SearchParts, EveryPartAloneGivesTheSameCertifiedOptimum) {
   }
 }
 
+// Strong branching (region and spacing candidates, estimated-subtree score, children solved
+// from the parent's factored basis) changes the tree, never the certified optimum; with a
+// known optimum loaded, no node containing it is cut off.
+TEST(SearchParts, StrongBranchingGivesTheSameCertifiedOptimum) {
+  for (int e = 1; e <= 5; ++e) {
+    SCOPED_TRACE("E" + std::to_string(e));
+    const Instance inst = e_scene(static_cast<Env>(e), 7, static_cast<unsigned>(e));
+    Settings plain = default_settings();
+    plain.strong_branching_candidates = 1;
+    const FormationResult ref = closest_balanced_formation(inst, plain);
+    expect_certified(inst, ref);
+    for (double k : {4.0, 8.0}) {
+      Settings s = default_settings();
+      s.strong_branching_candidates = k;
+      s.debug_solution = ref.targets;
+      const FormationResult r = closest_balanced_formation(inst, s);
+      expect_certified(inst, r);
+      EXPECT_NEAR(r.objective, ref.objective, 1e-7);
+      EXPECT_EQ(r.debug_violations, 0) << r.debug_message;
+    }
+  }
+}
+
 TEST(SearchParts, FaceSearchClosesRootCostInstancesAtOnce) {
   // rect N = 50 (seed 2): the optimum is the root bound; the face search finds it, so the tree
   // is the root alone plus the search's own LP solves, far below the plain tree's count.
