@@ -1,7 +1,10 @@
 #include "formbench/milp/cbc.h"
 
+#include <sys/wait.h>
 #include <unistd.h>
+
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -26,8 +29,12 @@ CbcResult solve_with_cbc(const Instance& instance, double time_limit_s,
     write_milp_mps(f, instance, spacing_facets);
   }
   std::ostringstream cmd;
-  cmd << "cbc " << mps << " -ratioGap 0 -allowableGap 1e-9 -sec " << time_limit_s << " "
-      << extra_options << " -solve -solu " << sol << " > " << dir << "/log.txt 2>&1";
+  // CBC's -sec is not a wall-clock bound (its root work ignores it; 190 s were seen with
+  // -sec 10): a hard stop at 1.5 T + 5 s, reported as a time limit without a solution.
+  const long wall = static_cast<long>(1.5 * time_limit_s + 5);
+  cmd << "timeout -s KILL " << wall << " cbc " << mps << " -ratioGap 0 -allowableGap 1e-9 -sec "
+      << time_limit_s << " " << extra_options << " -solve -solu " << sol << " > " << dir
+      << "/log.txt 2>&1";
   const auto t0 = std::chrono::steady_clock::now();
   const int rc = std::system(cmd.str().c_str());
   res.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -48,6 +55,11 @@ CbcResult solve_with_cbc(const Instance& instance, double time_limit_s,
       res.status = word;
     const size_t pos = first.find("objective value");
     if (pos != std::string::npos) res.objective = std::atof(first.c_str() + pos + 15);
+  } else if (WIFEXITED(rc) && WEXITSTATUS(rc) == 137) {
+    res.ran = true;
+    res.status = "time_limit";
+    res.objective = NAN;
+    res.message = "killed at the wall-clock limit of " + std::to_string(wall) + " s";
   } else {
     res.message = "cbc did not run (exit " + std::to_string(rc) + ")";
   }
