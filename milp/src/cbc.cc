@@ -55,6 +55,9 @@ CbcResult solve_with_cbc(const Instance& instance, double time_limit_s,
       res.status = word;
     const size_t pos = first.find("objective value");
     if (pos != std::string::npos) res.objective = std::atof(first.c_str() + pos + 15);
+    // "Stopped on time (no integer solution - continuous used)": the value is the LP
+    // relaxation's, not a formation's.
+    if (first.find("no integer solution") != std::string::npos) res.objective = NAN;
   } else if (WIFEXITED(rc) && WEXITSTATUS(rc) == 137) {
     res.ran = true;
     res.status = "time_limit";

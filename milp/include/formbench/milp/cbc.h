@@ -11,7 +11,8 @@ namespace formbench::milp {
 struct CbcResult {
   bool ran = false;      // the cbc process ran and wrote a solution file
   std::string status;    // "optimal", "infeasible", "time_limit", or CBC's first word
-  double objective = 0;  // when a solution was found (NaN when killed at the wall limit)
+  double objective = 0;  // when a solution was found (NaN when none was: killed at the wall
+                         // limit, or stopped with only the continuous solution)
   double time_s = 0;     // wall clock of the whole cbc process
   std::string message;   // why it did not run, when !ran
 };
