@@ -33,9 +33,10 @@ struct Settings {
   // ||q_i - q_j|| >= s (Euclidean-safe, up to the ~1e-16 rounding of n_k), and as K grows the
   // excluded K-gon approaches the disk of radius s.
   double spacing_facets = 4;
-  // Strong branching: at a node that branches on spacing, the up to this many most violated
-  // pairs are tried (all children's LPs solved) and the pair whose weakest child has the highest
-  // bound is taken. 1 turns it off. An integer.
+  // Strong branching: at every node, up to this many region candidates (robots outside F) and
+  // as many spacing candidates (most violated pairs) are tried, all children's LPs solved, and
+  // the one with the fewest estimated open subtrees is taken (branching.h). 1 turns it off. An
+  // integer.
   double strong_branching_candidates = 4;
   // Optimal-face search (heuristics.h): LP solves of the depth-first search restricted to the
   // root's optimal face, run before the tree search. 0 turns it off. An integer.
