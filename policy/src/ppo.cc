@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <thread>
 
 #include "formbench/lib/error.h"
 
@@ -41,12 +42,11 @@ void forward_keep(const MlpShape& s, const T* p, const T* x, int rows, std::vect
   }
 }
 
-// Backward pass: d holds dLoss/dOutput of the last layer on entry (and is consumed); gradients of
-// every weight and bias are added to g (flat, as the parameters).
+// Backward pass: d holds dLoss/dOutput of the last layer on entry (and is consumed; prev is
+// scratch); gradients of every weight and bias are added to g (flat, as the parameters).
 template <class T>
 void backward_acc(const MlpShape& s, const T* p, const T* x, int rows, const std::vector<Mat<T>>& h,
-                  Mat<T>& d, T* g) {
-  Mat<T> prev;
+                  Mat<T>& d, Mat<T>& prev, T* g) {
   for (int k = s.layers() - 1; k >= 0; --k) {
     const int in = s.sizes[static_cast<size_t>(k)], out = s.sizes[static_cast<size_t>(k) + 1];
     const std::int64_t off = s.weight_offset(k);
@@ -139,9 +139,26 @@ double tanh_normal_log_prob(const float* raw, int a, const float* x, double u_ra
 }
 
 template <class T>
+struct PpoWorkspace<T>::Impl {
+  std::vector<Mat<T>> h, hc;  // activations of the actor and the critic
+  Mat<T> d, dv, prev;         // back-propagated gradients
+};
+template <class T>
+PpoWorkspace<T>::PpoWorkspace() : impl_(std::make_unique<Impl>()) {}
+template <class T>
+PpoWorkspace<T>::~PpoWorkspace() = default;
+template <class T>
+PpoWorkspace<T>::PpoWorkspace(PpoWorkspace&&) noexcept = default;
+template <class T>
+PpoWorkspace<T>& PpoWorkspace<T>::operator=(PpoWorkspace&&) noexcept = default;
+
+template <class T>
 PpoLossTerms ppo_loss_grad(const MlpShape& actor, const T* actor_params, const MlpShape& critic,
                            const T* critic_params, const PpoChunk<T>& ch, int minibatch_env_steps,
-                           const PpoCoefficients& c, T* actor_grad, T* critic_grad) {
+                           const PpoCoefficients& c, T* actor_grad, T* critic_grad,
+                           PpoWorkspace<T>* workspace) {
+  PpoWorkspace<T> local;
+  typename PpoWorkspace<T>::Impl& ws = workspace ? workspace->impl() : local.impl();
   const int n = ch.n, rows = ch.env_steps * n, obs_dim = actor.sizes.front();
   const int a = actor.sizes.back() / 2;
   require(actor.sizes.back() == 2 * a && critic.sizes.front() == n * obs_dim &&
@@ -154,10 +171,11 @@ PpoLossTerms ppo_loss_grad(const MlpShape& actor, const T* actor_params, const M
   PpoLossTerms terms;
 
   // Actor: clipped surrogate and the Monte-Carlo entropy estimate (one reparameterised sample).
-  std::vector<Mat<T>> h;
+  std::vector<Mat<T>>& h = ws.h;
   forward_keep(actor, actor_params, ch.obs, rows, h);
   const Mat<T>& out = h.back();
-  Mat<T> d(rows, 2 * a);
+  Mat<T>& d = ws.d;
+  d.resize(rows, 2 * a);
   double objective = 0, entropy = 0, clipped = 0;
   for (int r = 0; r < rows; ++r) {
     T lp = 0, lpe = 0;
@@ -206,13 +224,14 @@ PpoLossTerms ppo_loss_grad(const MlpShape& actor, const T* actor_params, const M
   terms.entropy = entropy * inv;
   terms.loss_entropy = -c.entropy_coef * terms.entropy;
   terms.clip_fraction = clipped * inv;
-  backward_acc(actor, actor_params, ch.obs, rows, h, d, actor_grad);
+  backward_acc(actor, actor_params, ch.obs, rows, h, d, ws.prev, actor_grad);
 
   // Critic: l2 loss against the value targets (BenchMARL MAPPO's loss_critic_type "l2").
-  std::vector<Mat<T>> hc;
+  std::vector<Mat<T>>& hc = ws.hc;
   forward_keep(critic, critic_params, ch.obs, ch.env_steps, hc);
   const Mat<T>& v = hc.back();
-  Mat<T> dv(ch.env_steps, n);
+  Mat<T>& dv = ws.dv;
+  dv.resize(ch.env_steps, n);
   double critic_sum = 0;
   const T two_coef = T(2 * c.critic_coef) * inv_rows;
   for (int e = 0; e < ch.env_steps; ++e)
@@ -222,7 +241,7 @@ PpoLossTerms ppo_loss_grad(const MlpShape& actor, const T* actor_params, const M
       dv(e, i) = two_coef * diff;
     }
   terms.loss_critic = c.critic_coef * critic_sum * inv;
-  backward_acc(critic, critic_params, ch.obs, ch.env_steps, hc, dv, critic_grad);
+  backward_acc(critic, critic_params, ch.obs, ch.env_steps, hc, dv, ws.prev, critic_grad);
   return terms;
 }
 
@@ -297,29 +316,43 @@ void adam_step(const AdamSettings& s, AdamState& st, float* params, const float*
   }
 }
 
-double measure_gemm_peak(int size, int reps) {
-  Mat<float> A = Mat<float>::Random(size, size), B = Mat<float>::Random(size, size), C(size, size);
-  C.noalias() = A * B;  // warm-up
+double measure_gemm_peak(int size, int reps, int threads) {
+  threads = std::max(1, threads);
+  std::vector<Mat<float>> A(static_cast<size_t>(threads)), B(A.size()), C(A.size());
+  for (size_t t = 0; t < A.size(); ++t) {
+    A[t] = Mat<float>::Random(size, size);
+    B[t] = Mat<float>::Random(size, size);
+    C[t].resize(size, size);
+    C[t].noalias() = A[t] * B[t];  // warm-up
+  }
   double best = 1e300;
   for (int r = 0; r < reps; ++r) {
     const auto t0 = std::chrono::steady_clock::now();
-    C.noalias() = A * B;
+    std::vector<std::thread> pool;
+    for (size_t t = 1; t < A.size(); ++t)
+      pool.emplace_back([&, t] { C[t].noalias() = A[t] * B[t]; });
+    C[0].noalias() = A[0] * B[0];
+    for (std::thread& th : pool) th.join();
     best = std::min(best,
                     std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
   }
-  volatile float sink = C(0, 0);
+  volatile float sink = C[0](0, 0);
   (void)sink;
-  return 2.0 * size * static_cast<double>(size) * size / best / 1e9;
+  return 2.0 * threads * size * static_cast<double>(size) * size / best / 1e9;
 }
 
 template void mlp_forward<float>(const MlpShape&, const float*, const float*, int, float*);
 template void mlp_forward<double>(const MlpShape&, const double*, const double*, int, double*);
+template class PpoWorkspace<float>;
+template class PpoWorkspace<double>;
 template PpoLossTerms ppo_loss_grad<float>(const MlpShape&, const float*, const MlpShape&,
                                            const float*, const PpoChunk<float>&, int,
-                                           const PpoCoefficients&, float*, float*);
+                                           const PpoCoefficients&, float*, float*,
+                                           PpoWorkspace<float>*);
 template PpoLossTerms ppo_loss_grad<double>(const MlpShape&, const double*, const MlpShape&,
                                             const double*, const PpoChunk<double>&, int,
-                                            const PpoCoefficients&, double*, double*);
+                                            const PpoCoefficients&, double*, double*,
+                                            PpoWorkspace<double>*);
 template double clip_grad_norm<float>(float*, std::int64_t, double);
 template double clip_grad_norm<double>(double*, std::int64_t, double);
 

@@ -343,6 +343,7 @@ class Trainer {
     std::vector<std::vector<float>> grads(static_cast<size_t>(G),
                                           std::vector<float>(static_cast<size_t>(pa + pc)));
     std::vector<PpoLossTerms> chunk_terms(static_cast<size_t>(G));
+    if (workspaces_.size() != static_cast<size_t>(G)) workspaces_.resize(static_cast<size_t>(G));
     std::vector<float> mobs, mpre, mlp, madv_raw, madv, mvt, mnoise;
     std::vector<int> perm(static_cast<size_t>(env_steps));
     PpoLossTerms sum;
@@ -396,7 +397,7 @@ class Trainer {
           ch.entropy_noise = mnoise.data() + r0 * A;
           chunk_terms[static_cast<size_t>(g)] =
               ppo_loss_grad(actor_, params_.data(), critic_, params_.data() + pa, ch, m, s_.loss,
-                            gr.data(), gr.data() + pa);
+                            gr.data(), gr.data() + pa, &workspaces_[static_cast<size_t>(g)]);
         });
         std::vector<float>& g0 = grads[0];
         for (int g = 1; g < G; ++g) {
@@ -454,6 +455,7 @@ class Trainer {
   std::vector<float> params_;
   AdamState adam_;
   mutable std::vector<float> next_value_;
+  std::vector<PpoWorkspace<float>> workspaces_;  // one per gradient chunk, kept between minibatches
 };
 
 std::string checkpoint_path(const std::string& dir) { return dir + "/checkpoint.safetensors"; }
@@ -680,7 +682,9 @@ TrainResult train(const TrainSettings& s, const std::string& out_dir, bool resum
 
 nlohmann::json benchmark_training(const TrainSettings& s) {
   s.validate();
-  const double peak = measure_gemm_peak(1024, 5);
+  // The aggregate peak of as many threads as the update's chunks can keep busy.
+  const int threads = std::max(1, std::min(s.jobs, s.grad_chunks));
+  const double peak = measure_gemm_peak(1024, 5, threads);
   Trainer tr(s);
   const UpdateStats st = tr.update(0);
   const MlpShape a = actor_shape(s), c = critic_shape(s);
@@ -705,6 +709,7 @@ nlohmann::json benchmark_training(const TrainSettings& s) {
           {"epochs", s.epochs},
           {"minibatch", s.minibatch},
           {"jobs", s.jobs},
+          {"gemm_threads", threads},
           {"gemm_peak_gflops", peak},
           {"rollout_s", st.rollout_s},
           {"rollout_env_steps_per_s", env_steps / st.rollout_s},

@@ -8,6 +8,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "formbench/lib/random.h"
@@ -69,14 +70,33 @@ struct PpoLossTerms {
   PpoLossTerms& operator+=(const PpoLossTerms& o);
 };
 
+// Scratch memory of ppo_loss_grad (every layer's activations and back-propagated gradients),
+// kept between calls so that a training run allocates it once, not per minibatch: the
+// activations of a paper-size minibatch are tens of MB, and allocating and freeing them at every
+// call cost as much system time (page faults) as the GEMMs took. One workspace per concurrent
+// caller; its contents never influence results. Opaque, so no Eigen type crosses this header.
+template <class T>
+class PpoWorkspace {
+ public:
+  PpoWorkspace();
+  ~PpoWorkspace();
+  PpoWorkspace(PpoWorkspace&&) noexcept;
+  PpoWorkspace& operator=(PpoWorkspace&&) noexcept;
+  struct Impl;
+  Impl& impl() { return *impl_; }
+
+ private:
+  std::unique_ptr<Impl> impl_;
+};
+
 // Loss terms of a chunk and their gradients, added to actor_grad / critic_grad (flat, as the
 // parameters). minibatch_env_steps is the env-step count of the whole minibatch the chunk belongs
-// to (the normaliser of the means).
+// to (the normaliser of the means). `workspace` (optional) is reused scratch memory.
 template <class T>
 PpoLossTerms ppo_loss_grad(const MlpShape& actor, const T* actor_params, const MlpShape& critic,
                            const T* critic_params, const PpoChunk<T>& chunk,
                            int minibatch_env_steps, const PpoCoefficients& c, T* actor_grad,
-                           T* critic_grad);
+                           T* critic_grad, PpoWorkspace<T>* workspace = nullptr);
 
 // TorchRL's TanhNormal log-probability of u tanh(x) for loc and pre-softplus scale (the actor's
 // raw outputs), summed over the A action dimensions:
@@ -117,8 +137,9 @@ struct AdamState {
 void adam_step(const AdamSettings& s, AdamState& state, float* params, const float* grad,
                std::int64_t count);
 
-// The best of `reps` timings of a square float GEMM of size `size` (C = A B), in GFLOP/s: the
-// machine's measured peak for the benchmark.
-double measure_gemm_peak(int size, int reps);
+// The best of `reps` timings of a square float GEMM of size `size` (C = A B), in GFLOP/s, run by
+// `threads` threads at once (each its own product, as the training's chunks are): the machine's
+// measured aggregate peak for the benchmark.
+double measure_gemm_peak(int size, int reps, int threads = 1);
 
 }  // namespace formbench::policy
