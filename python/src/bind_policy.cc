@@ -225,7 +225,10 @@ std::unique_ptr<PyVecEnv> make_vec_env(const std::string& env, int n, int num_en
 
 }  // namespace
 
-void bind_policy(py::module_& m) {
+namespace {
+
+// Physics defaults, observation layouts and the scripted controllers' names.
+void bind_policy_functions(py::module_& m) {
   m.def(
       "physics_defaults",
       []() { return from_json(policy::physics_to_json(policy::PhysicsSettings{})); },
@@ -237,7 +240,10 @@ void bind_policy(py::module_& m) {
       "The paper's observation layout (3N + 27 values) as a dict.");
   m.def("scripted_controllers", &policy::scripted_controller_names,
         "Names accepted after 'scripted:' by Policy (e.g. load-feedback).");
+}
 
+// The Policy class (weights files and scripted controllers).
+void bind_policy_class(py::module_& m) {
   py::class_<PyPolicy>(m, "Policy", R"doc(
 A controller: an imported MAPPO actor (a formbench weights file, see tools/export_policy.py) or
 a scripted controller ('scripted:load-feedback'). act() maps a batch of observations to
@@ -323,7 +329,10 @@ A 2-D [rows, obs_dim] batch is `formbench act`: for an actor, independent rows (
 drawn from Rng::stream(seed, row) as `act --stochastic --seed`); for a scripted controller, one
 team. Deterministic actors give u_range * tanh(loc). A batch of another shape than
 the last reset() resets the policy with seeds 0..envs-1. Releases the GIL.)doc");
+}
 
+// evaluate and rollouts: episodes on the replica.
+void bind_evaluation(py::module_& m) {
   m.def(
       "evaluate",
       [](const py::object& pol, const std::string& env, int n, int runs, int max_steps,
@@ -403,7 +412,10 @@ The C++ rollout loop (policy::run_episodes, the loop of `formbench eval`): all s
 together, one controller call per step. Returns one dict per scene (seed, success, success_step,
 steps, return, collision_steps, final_positions, final_headings, trajectory_hash[, trajectory]).
 Releases the GIL.)doc");
+}
 
+// The VecEnv class: E1-E5 as one batched environment.
+void bind_vec_env(py::module_& m) {
   py::class_<PyVecEnv>(m, "VecEnv", R"doc(
 The replica environments E1-E5 (SPEC §5) as one batched environment: num_envs worlds of n
 agents stepped together in C++. Arrays are NumPy views of the environment's own buffers
@@ -478,6 +490,15 @@ rewards, terminated, truncated and success describe the step that ended the old 
       .def(
           "frozen", [](const PyVecEnv& v, int e) { return v.env->frozen(e); }, py::arg("e"),
           "True when environment e finished and waits for reset() (auto_reset=False).");
+}
+
+}  // namespace
+
+void bind_policy(py::module_& m) {
+  bind_policy_functions(m);
+  bind_policy_class(m);
+  bind_evaluation(m);
+  bind_vec_env(m);
 }
 
 }  // namespace formbench::python

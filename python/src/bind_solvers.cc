@@ -125,7 +125,10 @@ baselines::FormationProblem problem_of(const py::object& problem, const py::obje
 
 }  // namespace
 
-void bind_solvers(py::module_& m) {
+namespace {
+
+// The FormationResult class.
+void bind_formation_result(py::module_& m) {
   py::class_<PyFormationResult>(m, "FormationResult", R"doc(
 The exact L1-closest balanced formation (SPEC §3) of an instance: status ('optimal',
 'infeasible', 'time_limit', 'node_limit', 'numerical_trouble'), objective, bound, gap, targets,
@@ -171,7 +174,10 @@ lp_iterations, time_s, and the Euclidean polish when asked for.)doc")
         return "<FormationResult " + milp::status_name(p.r.status) +
                " objective=" + std::to_string(p.r.objective) + ">";
       });
+}
 
+// The exact solver: closest balanced formation and its checks.
+void bind_exact_solver(py::module_& m) {
   m.def(
       "closest_balanced_formation",
       [](const Instance& inst, bool certify, bool euclidean, const py::kwargs& kw) {
@@ -243,7 +249,10 @@ euclidean=True adds the Euclidean polish (--euclidean). Releases the GIL.)doc");
       py::arg("instance"), py::arg("targets"), py::arg("tol") = 1e-9,
       "'' when targets lie in the footprint, have the CoM as centroid and are Euclidean apart by "
       "the spacing (within tol), else the first problem (the polish's independent check).");
+}
 
+// The baselines and the studies' seed derivation.
+void bind_baselines_and_seeds(py::module_& m) {
   m.def(
       "baseline_methods",
       []() {
@@ -338,6 +347,14 @@ optimal, num_inside, all_inside, success, strict_success, s_load, tau_s, max_loa
       "The scene seed of run `run` of cell (env, n) in a table3/table4 study.");
   m.def("derive_method_seed", &bench::derive_method_seed, py::arg("scene_seed"), py::arg("method"),
         "A method's own seed in a study run.");
+}
+
+}  // namespace
+
+void bind_solvers(py::module_& m) {
+  bind_formation_result(m);
+  bind_exact_solver(m);
+  bind_baselines_and_seeds(m);
 }
 
 }  // namespace formbench::python

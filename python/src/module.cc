@@ -140,7 +140,10 @@ py::dict load_result_dict(const LoadResult& r) {
 
 }  // namespace
 
-void bind_geometry(py::module_& m) {
+namespace {
+
+// The Footprint class.
+void bind_footprint(py::module_& m) {
   py::class_<Footprint>(m, "Footprint", R"doc(
 A rigid object's footprint: an outer ring with zero or more holes (cavities). Points on any
 boundary count as inside. Construction validates the rings exactly (CGAL) and raises
@@ -283,7 +286,10 @@ ValueError when a ring is not simple, a hole is not strictly inside, or holes to
         return "<Footprint " + std::to_string(f.outer().size()) + " vertices, " +
                std::to_string(f.holes().size()) + " holes, area " + std::to_string(f.area()) + ">";
       });
+}
 
+// The value types of instances and scenes: Obstacle, Instance, Scene.
+void bind_scene_types(py::module_& m) {
   py::class_<Obstacle>(m, "Obstacle", "A circle or rotated rectangle of a scene.")
       .def_property_readonly(
           "kind",
@@ -379,7 +385,10 @@ headings. generate_scene(env, n, seed) gives the scene of `formbench scene --env
         return "<Scene " + env_name(s.env) + " n=" + std::to_string(s.n) +
                " seed=" + std::to_string(s.seed) + ">";
       });
+}
 
+// Scene generation, agent radius, the load computation and the paper's thresholds.
+void bind_geometry_functions(py::module_& m) {
   m.def(
       "generate_scene",
       [](const std::string& env, int n, std::uint64_t seed) {
@@ -418,6 +427,14 @@ criterion) and strict_success (max L - min L <= d), the numbers of `formbench lo
         return success_threshold(n, d);
       },
       py::arg("n"), py::arg("d") = 0.15, "tau_s(N, d) of the paper's §III-F.");
+}
+
+}  // namespace
+
+void bind_geometry(py::module_& m) {
+  bind_footprint(m);
+  bind_scene_types(m);
+  bind_geometry_functions(m);
 }
 
 }  // namespace formbench::python
