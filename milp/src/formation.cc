@@ -2,9 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#if defined(__GLIBC__)
-#include <malloc.h>
-#endif
 
 #include <gmpxx.h>
 
@@ -31,7 +28,8 @@ const std::vector<OptionInfo>& settings_table() {
       {"spacing-facets",
        "K of the K-facet spacing polygon (4: L-infinity; larger: Euclidean-safe), an integer", 3.0,
        64.0, 4.0, &Settings::spacing_facets},
-      {"strong-branching", "spacing pairs tried by strong branching at each node (1: none)", 1.0,
+      {"strong-branching",
+       "region and spacing candidates (each) tried by strong branching at each node (1: none)", 1.0,
        100.0, 4.0, &Settings::strong_branching_candidates},
       {"face-search-nodes",
        "LP solves of the optimal-face search before the tree search (0: none), an integer", 0.0,
@@ -157,26 +155,8 @@ Model make_model(const Instance& inst, int k_facets) {
 
 }  // namespace detail
 
-namespace {
-// The search allocates and frees many small dense matrices; with glibc's default thresholds
-// each free near the top of the heap returns memory to the kernel (brk, TLB flushes) and the
-// next allocation faults it back in (issue 13: 0.62 s of system time in a 1.75 s run). Raising
-// the trim and mmap thresholds once keeps that memory in the process.
-void keep_freed_memory() {
-#if defined(__GLIBC__)
-  static const bool done = [] {
-    mallopt(M_TRIM_THRESHOLD, 512 << 20);
-    mallopt(M_MMAP_THRESHOLD, 64 << 20);
-    return true;
-  }();
-  (void)done;
-#endif
-}
-}  // namespace
-
 FormationResult closest_balanced_formation(const Instance& instance, const Settings& settings) {
   const detail::Clock clock;
-  keep_freed_memory();
   FormationResult res;
   try {
     validate_settings(settings);
