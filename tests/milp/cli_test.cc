@@ -95,8 +95,7 @@ TEST(OptimalCli, BadInputExitsTwoWithAOneLineMessage) {
 // load on the code before this test) with time_s 0.128: the convex decomposition (cubic
 // Hertel-Mehlhorn merging), the exact certificate (rational arithmetic over every edge) and the
 // reading of the file were outside the limit. Now the command returns within the limit plus the
-// few tenths the reading and decomposition take (0.2 s over in Release; the bound leaves room
-// for a sanitizer build under load), and time_s is its wall time.
+// time the reading and decomposition take, and time_s is its wall time.
 TEST(OptimalCli, TimeLimitCoversAHugePolygon) {
   const std::string dir = temp_dir();
   Rng rng(3);
@@ -114,7 +113,14 @@ TEST(OptimalCli, TimeLimitCoversAHugePolygon) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const nlohmann::json j = nlohmann::json::parse(r.out);
   const double time_s = j["time_s"].get<double>();
-  EXPECT_LT(wall, limit + 8.0) << j["status"];
+  // Reading, checking and decomposing the polygon are not interruptible: 0.2 s in Release, 9.7 s
+  // wall in the -O1 ASan + UBSan build at a load average of 4.4 (before the fix: over 300 s).
+#if defined(__SANITIZE_ADDRESS__)
+  const double margin = 40.0;
+#else
+  const double margin = 8.0;
+#endif
+  EXPECT_LT(wall, limit + margin) << j["status"];
   EXPECT_LE(time_s, wall);
   EXPECT_GT(time_s, wall - 2.0) << "time_s " << time_s << " s of a " << wall << " s run";
   if (j["status"] == "time_limit") {
