@@ -3,7 +3,7 @@
 # RUNS executions (default 1,000,000), starting from its committed seed corpus fuzz/corpus/TARGET/
 # and its dictionary fuzz/dict/TARGET.dict. New inputs go to build-fuzz/corpus/TARGET/ (the
 # committed corpus is only read); crashes are written as build-fuzz/artifacts/TARGET/crash-*.
-# A summary line per target (executions, crashes, cov/ft of libFuzzer's final stats, corpus) is
+# A summary line per target (executions, crashes, slow units, cov/ft of libFuzzer's final stats, corpus) is
 # written to SUMMARY (default build-fuzz/fuzz-summary.txt); full logs in build-fuzz/logs/.
 #
 #   scripts/fuzz.sh [--runs N] [--max-time S] [--jobs J] [--replay] [--no-build] [--summary FILE]
@@ -112,19 +112,22 @@ run_one() {
       -max_total_time="$MAX_TIME" -print_final_stats=1 "${dict[@]}" -artifact_prefix="$BUILD/artifacts/$t/" \
       "$BUILD/corpus/$t" "$seeds" >"$log" 2>&1 || status=$?
   fi
-  local execs cov ft crashes corpus
+  local execs cov ft crashes slow corpus
   execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)
   [ -n "$execs" ] || execs=$(grep -o 'Executed [0-9]* inputs\|#[0-9]*' "$log" | tail -1 | tr -dc 0-9)
   cov=$(grep -o 'cov: [0-9]*' "$log" | tail -1 | tr -dc 0-9)
   ft=$(grep -o 'ft: [0-9]*' "$log" | tail -1 | tr -dc 0-9)
-  crashes=$(find "$BUILD/artifacts/$t" -type f | wc -l)
+  # libFuzzer's slow-unit-* files are inputs that took over -report_slow_units seconds of wall
+  # time (on a loaded machine, often the scheduler's doing): listed apart, not as crashes.
+  crashes=$(find "$BUILD/artifacts/$t" -type f ! -name 'slow-unit-*' | wc -l)
+  slow=$(find "$BUILD/artifacts/$t" -type f -name 'slow-unit-*' | wc -l)
   if [ "$REPLAY" = 1 ]; then
     corpus=$(find "$seeds" -type f | wc -l)
   else
     corpus=$(find "$BUILD/corpus/$t" "$seeds" -type f | wc -l)
   fi
-  printf '%-18s status %-3s executions %-9s crashes %-3s cov %-6s ft %-6s corpus %s\n' \
-    "$t" "$status" "${execs:-?}" "$crashes" "${cov:-?}" "${ft:-?}" "$corpus" >>"$SUMMARY.tmp"
+  printf '%-18s status %-3s executions %-9s crashes %-3s slow %-3s cov %-6s ft %-6s corpus %s\n' \
+    "$t" "$status" "${execs:-?}" "$crashes" "$slow" "${cov:-?}" "${ft:-?}" "$corpus" >>"$SUMMARY.tmp"
   if [ "$status" != 0 ]; then
     echo "fuzz.sh: $t failed (status $status); log $log:" >&2
     grep -m 5 -E 'ERROR|runtime error|SUMMARY|terminate|what\(\)' "$log" >&2 || tail -5 "$log" >&2
