@@ -17,6 +17,7 @@ packages=(
   libfmt-dev               # formatting
   libgtest-dev googletest  # tests
   python3-torch python3-numpy  # tools: PyTorch parity fixtures and policy export
+  python3-scipy            # bench-milp --solvers highs (scipy.optimize.milp is HiGHS) and its test
   python3-dev              # python: headers of the formbench Python package
   pybind11-dev             # python: the C++ side of the bindings
   python3-pybind11         # python: pybind11 for /usr/bin/python3
