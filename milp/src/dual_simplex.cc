@@ -21,6 +21,23 @@ class Solver {
   Solver(const LpProblem& p, const LpSettings& s) : p_(p), s_(s) {
     m_ = p.num_rows();
     n_ = p.num_cols();
+    if (p.sparse.used) {
+      cols_ = &p.sparse;
+    } else {
+      own_.used = true;
+      own_.rows = m_;
+      own_.cols = n_;
+      own_.start.assign(1, 0);
+      for (int j = 0; j < n_; ++j) {
+        for (int r = 0; r < m_; ++r)
+          if (p.a(r, j) != 0.0) {
+            own_.index.push_back(r);
+            own_.value.push_back(p.a(r, j));
+          }
+        own_.start.push_back(static_cast<int>(own_.index.size()));
+      }
+      cols_ = &own_;
+    }
     lo_.resize(n_ + m_);
     hi_.resize(n_ + m_);
     cost_ = Eigen::VectorXd::Zero(n_ + m_);
@@ -112,7 +129,8 @@ class Solver {
         res.status = LpStatus::kIterationLimit;
         return res;
       }
-      const Eigen::VectorXd rho = binv_.row(leave).transpose();
+      rho_ = binv_.row(leave).transpose();
+      const Eigen::VectorXd& rho = rho_;
       // Harris two-pass ratio test over the nonbasic, non-fixed variables.
       alpha_.assign(n_ + m_, 0.0);
       double theta_max = HUGE_VAL;
@@ -165,8 +183,8 @@ class Solver {
       }
       // Pivot: the leaving variable goes to the bound it violated.
       const int leaving_var = head_[leave];
-      Eigen::VectorXd aq = binv_ * column(enter);
-      const double piv = aq[leave];
+      ftran(enter, &aq_);
+      const double piv = aq_[leave];
       if (std::fabs(piv) < s_.pivot_tolerance) {
         res.status = LpStatus::kNumericalTrouble;
         return res;
@@ -174,10 +192,11 @@ class Solver {
       status_[leaving_var] = sigma > 0 ? VarStatus::kAtLower : VarStatus::kAtUpper;
       status_[enter] = VarStatus::kBasic;
       head_[leave] = enter;
-      const Eigen::RowVectorXd prow = binv_.row(leave) / piv;
-      for (int r = 0; r < m_; ++r)
-        if (r != leave && aq[r] != 0.0) binv_.row(r) -= aq[r] * prow;
-      binv_.row(leave) = prow;
+      // B^-1 <- B^-1 - (aq - e_leave) prow with prow = row leave / piv: a rank-one update,
+      // column by column (B^-1 is column-major).
+      prow_ = binv_.row(leave) / piv;
+      aq_[leave] -= 1.0;
+      binv_.noalias() -= aq_ * prow_;
       ++since_refactor;
     }
   }
@@ -196,14 +215,22 @@ class Solver {
   }
 
  private:
-  Eigen::VectorXd column(int j) const {
-    if (j < n_) return p_.a.col(j);
-    Eigen::VectorXd e = Eigen::VectorXd::Zero(m_);
-    e[j - n_] = -1.0;
-    return e;
+  // out = B^-1 a_j (a_j the column of variable j in [A | -I]).
+  void ftran(int j, Eigen::VectorXd* out) const {
+    if (j >= n_) {
+      *out = -binv_.col(j - n_);
+      return;
+    }
+    out->setZero(m_);
+    for (int k = cols_->start[j]; k < cols_->start[j + 1]; ++k)
+      *out += cols_->value[k] * binv_.col(cols_->index[k]);
   }
   double column_dot(const Eigen::VectorXd& v, int j) const {
-    return j < n_ ? v.dot(p_.a.col(j)) : -v[j - n_];
+    if (j >= n_) return -v[j - n_];
+    double sum = 0;
+    for (int k = cols_->start[j]; k < cols_->start[j + 1]; ++k)
+      sum += v[cols_->index[k]] * cols_->value[k];
+    return sum;
   }
   double value(int j) const { return status_[j] == VarStatus::kAtUpper ? hi_[j] : lo_[j]; }
 
@@ -252,16 +279,16 @@ class Solver {
     const int m0 = f.rows;
     binv_.setZero(m_, m_);
     binv_.topLeftCorner(m0, m0) = f.binv;
-    for (int t = m0; t < m_; ++t) {
-      // Row t's entries on the old basic variables (logicals have none), times B^-1.
-      for (int q = 0; q < m0; ++q) {
-        const int v = head_[q];
-        if (v >= n_) continue;
-        const double a = p_.a(t, v);
-        if (a != 0.0) binv_.row(t).head(m0) += a * f.binv.row(q);
+    // Row t's entries on the old basic variables (logicals have none), times B^-1.
+    for (int q = 0; q < m0; ++q) {
+      const int v = head_[q];
+      if (v >= n_) continue;
+      for (int k = cols_->start[v]; k < cols_->start[v + 1]; ++k) {
+        const int t = cols_->index[k];
+        if (t >= m0) binv_.row(t).head(m0) += cols_->value[k] * f.binv.row(q);
       }
-      binv_(t, t) = -1.0;
     }
+    for (int t = m0; t < m_; ++t) binv_(t, t) = -1.0;
     compute_duals();
     return logicals_dual_feasible();
   }
@@ -298,14 +325,21 @@ class Solver {
     if (static_cast<int>(r1_.size()) != k) return false;
     binv_.setZero(m_, m_);
     if (k > 0) {
-      a11_.resize(k, k);
-      for (int p = 0; p < k; ++p)
-        for (int q = 0; q < k; ++q) a11_(q, p) = p_.a(r1_[q], head_[sp_[p]]);
+      r1_pos_.assign(m_, -1);
+      for (int q = 0; q < k; ++q) r1_pos_[r1_[q]] = q;
+      a11_.setZero(k, k);
+      as_.setZero(m_, k);
+      for (int p = 0; p < k; ++p) {
+        const int v = head_[sp_[p]];
+        for (int e = cols_->start[v]; e < cols_->start[v + 1]; ++e) {
+          const int r = cols_->index[e];
+          as_(r, p) += cols_->value[e];
+          if (r1_pos_[r] >= 0) a11_(r1_pos_[r], p) += cols_->value[e];
+        }
+      }
       Eigen::FullPivLU<Eigen::MatrixXd> lu(a11_);
       if (!lu.isInvertible() || lu.rcond() < 1e-12) return false;
-      inv11_ = lu.inverse();  // z_S = inv11_ * b_R1
-      as_.resize(m_, k);
-      for (int p = 0; p < k; ++p) as_.col(p) = p_.a.col(head_[sp_[p]]);
+      inv11_ = lu.inverse();          // z_S = inv11_ * b_R1
       m21_.noalias() = as_ * inv11_;  // row t: A[t, S] A11^-1
       for (int p = 0; p < k; ++p)
         for (int q = 0; q < k; ++q) binv_(sp_[p], r1_[q]) = inv11_(p, q);
@@ -350,10 +384,12 @@ class Solver {
       if (status_[j] == VarStatus::kBasic) continue;
       const double v = value(j);
       if (v == 0.0) continue;
-      if (j < n_)
-        r -= p_.a.col(j) * v;
-      else
+      if (j < n_) {
+        for (int k = cols_->start[j]; k < cols_->start[j + 1]; ++k)
+          r[cols_->index[k]] -= cols_->value[k] * v;
+      } else {
         r[j - n_] += v;
+      }
     }
     xb_ = binv_ * r;
   }
@@ -371,6 +407,8 @@ class Solver {
 
   const LpProblem& p_;
   const LpSettings& s_;
+  SparseColumns own_;                    // A by columns when the problem is dense
+  const SparseColumns* cols_ = nullptr;  // A by columns
   int m_ = 0, n_ = 0;
   std::vector<double> lo_, hi_;
   Eigen::VectorXd cost_;
@@ -382,7 +420,10 @@ class Solver {
   std::vector<char> stuck_;   // fixed basic variables no pivot can remove
   std::vector<int> sp_, r1_;  // factor(): positions of basic columns, rows of nonbasic logicals
   std::vector<char> logical_basic_;
+  std::vector<int> r1_pos_;  // factor(): position of a row in r1_, -1 if none
   Eigen::MatrixXd a11_, inv11_, as_, m21_;
+  Eigen::VectorXd rho_, aq_;
+  Eigen::RowVectorXd prow_;
 };
 
 }  // namespace

@@ -5,6 +5,7 @@
 #include <gmpxx.h>
 
 #include "formbench/milp/formation.h"
+#include "node_lp.h"
 #include "rounding.h"
 
 namespace formbench::milp::detail {
@@ -365,20 +366,8 @@ ExactSolution certify_incumbent(const Model& m, const Instance& inst,
   for (double margin : {0.0, 1e-11}) {
     const LpData<double> dd = build_lp<double>(m, dec, margin);
     if (dd.empty) continue;
-    LpProblem p;
     const int nr = static_cast<int>(dd.rows.size());
-    p.a = Eigen::MatrixXd::Zero(nr, dd.cols);
-    for (int r = 0; r < nr; ++r)
-      for (const auto& [c, v] : dd.rows[r]) p.a(r, c) += v;
-    p.cost = Eigen::VectorXd::Ones(dd.cols);
-    p.col_lower = Eigen::Map<const Eigen::VectorXd>(dd.col_lo.data(), dd.cols);
-    p.col_upper = Eigen::Map<const Eigen::VectorXd>(dd.col_hi.data(), dd.cols);
-    p.row_lower.resize(nr);
-    p.row_upper.resize(nr);
-    for (int r = 0; r < nr; ++r) {
-      p.row_lower[r] = dd.row_lo_inf[r] ? -HUGE_VAL : dd.row_lo[r];
-      p.row_upper[r] = dd.row_hi_inf[r] ? HUGE_VAL : dd.row_hi[r];
-    }
+    const LpProblem p = to_problem(dd);
     const Basis warm = extend_basis(basis, dd.cols, rows, nr);
     const LpResult lr = solve_lp(p, &warm, tight);
     out.lp_iterations += lr.iterations;

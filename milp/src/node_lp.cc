@@ -4,12 +4,26 @@
 
 namespace formbench::milp::detail {
 
-LpProblem to_dense(const LpData<double>& d) {
+LpProblem to_problem(const LpData<double>& d) {
   LpProblem p;
   const int rows = static_cast<int>(d.rows.size());
-  p.a = Eigen::MatrixXd::Zero(rows, d.cols);
+  SparseColumns& a = p.sparse;
+  a.used = true;
+  a.rows = rows;
+  a.cols = d.cols;
+  // Rows to columns: count, offsets, fill (rows in increasing order within each column).
+  a.start.assign(d.cols + 1, 0);
+  for (const auto& row : d.rows)
+    for (const auto& entry : row) ++a.start[entry.first + 1];
+  for (int c = 0; c < d.cols; ++c) a.start[c + 1] += a.start[c];
+  a.index.resize(a.start[d.cols]);
+  a.value.resize(a.start[d.cols]);
+  std::vector<int> fill(a.start.begin(), a.start.end() - 1);
   for (int r = 0; r < rows; ++r)
-    for (const auto& [c, v] : d.rows[r]) p.a(r, c) += v;
+    for (const auto& [c, v] : d.rows[r]) {
+      a.index[fill[c]] = r;
+      a.value[fill[c]++] = v;
+    }
   p.cost = Eigen::VectorXd::Ones(d.cols);
   p.col_lower = Eigen::Map<const Eigen::VectorXd>(d.col_lo.data(), d.cols);
   p.col_upper = Eigen::Map<const Eigen::VectorXd>(d.col_hi.data(), d.cols);
@@ -40,7 +54,7 @@ LpStatus solve_node_lp(const Model& m, const std::vector<Decision>& dec, const B
     out->row_dual.resize(0);
     return LpStatus::kInfeasible;
   }
-  const LpProblem p = to_dense(data);
+  const LpProblem p = to_problem(data);
   Basis warm;
   if (parent) warm = extend_basis(*parent, data.cols, parent_rows, *rows);
   *out = solve_lp(p, parent ? &warm : nullptr, lps, parent ? factor : nullptr);
@@ -57,7 +71,7 @@ bool factor_node(const Model& m, const std::vector<Decision>& dec, const Basis& 
                  const LpSettings& lps, BasisFactor* out) {
   const LpData<double> data = build_lp<double>(m, dec);
   if (data.empty) return false;
-  return factor_basis(to_dense(data), basis, lps, out);
+  return factor_basis(to_problem(data), basis, lps, out);
 }
 
 }  // namespace formbench::milp::detail

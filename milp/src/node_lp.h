@@ -9,8 +9,9 @@
 
 namespace formbench::milp::detail {
 
-// The LpData as the dual simplex's dense problem (cost 1 on every column).
-LpProblem to_dense(const LpData<double>& d);
+// The LpData as the dual simplex's problem, A stored by columns (cost 1 on every column).
+// A row may name a column twice: the entries then appear twice and add up.
+LpProblem to_problem(const LpData<double>& d);
 
 // Targets (X_i, Y_i) of the LP point x.
 std::vector<Vec2> targets_of(const Model& m, const Eigen::VectorXd& x);

@@ -27,13 +27,24 @@ LpSettings default_lp_settings();
 // An LP   minimise c^T x  subject to  row_lower <= A x <= row_upper,  col_lower <= x <= col_upper.
 // Every column must have finite bounds (the warm-start and safe-bound arguments need it); rows
 // may have infinite bounds (+-HUGE_VAL), and row_lower == row_upper makes an equality.
+// A is given either dense (a) or by its columns (sparse, when sparse.used): the solver works on
+// columns either way, and the branch-and-bound's node LPs (a few nonzeros per column) are built
+// sparse so that no rows x cols matrix is allocated per solve.
+struct SparseColumns {
+  bool used = false;
+  int rows = 0, cols = 0;
+  std::vector<int> start;     // cols + 1 offsets into index/value
+  std::vector<int> index;     // row of each nonzero
+  std::vector<double> value;  // its value
+};
 struct LpProblem {
-  Eigen::MatrixXd a;  // rows x cols, dense
+  Eigen::MatrixXd a;  // rows x cols, dense (unused when sparse.used)
+  SparseColumns sparse;
   Eigen::VectorXd cost;
   Eigen::VectorXd col_lower, col_upper;
   Eigen::VectorXd row_lower, row_upper;
-  int num_rows() const { return static_cast<int>(a.rows()); }
-  int num_cols() const { return static_cast<int>(a.cols()); }
+  int num_rows() const { return sparse.used ? sparse.rows : static_cast<int>(a.rows()); }
+  int num_cols() const { return sparse.used ? sparse.cols : static_cast<int>(a.cols()); }
 };
 
 // What the LP turned out to be (the call itself always "works"; bad data is a precondition).
