@@ -14,6 +14,7 @@ add_library(formbench_milp
   src/debug_solution.cc
   src/heuristics.cc
   src/cuts.cc
+  src/packing.cc
   src/propagation.cc
   src/exact.cc
   src/rounding.cc

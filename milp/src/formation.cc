@@ -38,6 +38,9 @@ const std::vector<OptionInfo>& settings_table() {
        "1: reduced-cost bound tightening at every node with an incumbent, 0: none", 0.0, 1.0, 1.0,
        &Settings::reduced_cost_tightening},
       {"hull-cuts", "1: root cuts q_i in conv(F), 0: none", 0.0, 1.0, 1.0, &Settings::hull_cuts},
+      {"packing-bound",
+       "1: infeasible when F's strips cannot hold N robots with centroid c, 0: off", 0.0, 1.0, 1.0,
+       &Settings::packing_bound},
       {"feasibility-tolerance", "violation (metres) below which an LP point is accepted", 1e-12,
        1e-4, 1e-9, &Settings::feasibility_tolerance},
   };
@@ -56,8 +59,9 @@ void validate_settings(const Settings& s) {
   require(s.face_search_nodes == std::floor(s.face_search_nodes),
           "option --face-search-nodes must be an integer");
   require(s.reduced_cost_tightening == std::floor(s.reduced_cost_tightening) &&
-              s.hull_cuts == std::floor(s.hull_cuts),
-          "options --reduced-cost-tightening and --hull-cuts must be 0 or 1");
+              s.hull_cuts == std::floor(s.hull_cuts) &&
+              s.packing_bound == std::floor(s.packing_bound),
+          "options --reduced-cost-tightening, --hull-cuts and --packing-bound must be 0 or 1");
   require(s.spacing_facets == std::floor(s.spacing_facets),
           "option --spacing-facets must be an integer");
 }

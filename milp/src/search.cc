@@ -12,6 +12,7 @@
 #include "heuristics.h"
 #include "node_lp.h"
 #include "node_queue.h"
+#include "packing.h"
 #include "propagation.h"
 #include "search_api.h"
 
@@ -119,6 +120,16 @@ FormationResult BranchAndBound::run() {
   debug_start(st_);
   st_.add_record(-1, {});
   st_.nodes = 1;
+  std::string why;
+  if (st_.s.packing_bound != 0 && packing_infeasible(st_.model, &why)) {
+    if (std::getenv("FORMBENCH_MILP_TRACE"))
+      std::fprintf(stderr, "packing bound: infeasible, %s\n", why.c_str());
+    FormationResult res = finish_result(st_, SolveStatus::kOptimal, HUGE_VAL);
+    debug_finish(st_, res.status, res.objective);
+    res.debug_violations = st_.debug_violations;
+    res.debug_message = st_.debug_message;
+    return res;
+  }
   {
     LpResult lp;
     int rows = 0;

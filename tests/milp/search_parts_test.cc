@@ -11,6 +11,7 @@
 #include <chrono>
 
 #include "formbench/lib/instance.h"
+#include "formbench/lib/random.h"
 #include "formbench/lib/scene.h"
 #include "formbench/milp/formation.h"
 #include "formbench/milp/instances.h"
@@ -171,6 +172,51 @@ TEST(SearchParts, SwitchesAreValidated) {
   s.face_search_nodes = -1;
   EXPECT_FALSE(
       closest_balanced_formation(benchmark_instance(InstanceShape::kStar, 3, 1), s).call_ok);
+}
+
+}  // namespace
+}  // namespace formbench::milp
+
+namespace formbench::milp {
+namespace {
+
+// The packing bound (packing.h) never calls a feasible instance infeasible: on small squares
+// with the CoM near a corner (the strip bound decides about half of them), the search without
+// it never finds a formation where the bound says none exists, and proves most of them
+// infeasible itself; with it, every such instance is infeasible, certified, at once.
+TEST(SearchParts, PackingBoundNeverContradictsTheSearch) {
+  int fired = 0, agreed = 0;
+  for (std::uint64_t seed = 1; seed <= 24; ++seed) {
+    Rng rng = Rng::stream(seed, 0x7061636b);  // "pack"
+    const int n = 5 + static_cast<int>(seed % 2);
+    Instance inst;
+    inst.footprint = Footprint::from_rectangles({{0, 0, 0.375, 0.375}});
+    inst.spacing = 0.125;  // strips of 4 robots each, exact in binary
+    inst.com = {rng.uniform(0.015, 0.06), rng.uniform(0.1, 0.3)};
+    for (int i = 0; i < n; ++i)
+      inst.robots.push_back({rng.uniform(0, 0.375), rng.uniform(0, 0.375)});
+    Settings on = default_settings(), off = default_settings();
+    on.time_limit_s = off.time_limit_s = 5;
+    off.packing_bound = 0;
+    const FormationResult r_on = closest_balanced_formation(inst, on);
+    const FormationResult r_off = closest_balanced_formation(inst, off);
+    ASSERT_TRUE(r_on.call_ok && r_off.call_ok);
+    if (r_on.status == SolveStatus::kInfeasible && r_on.nodes == 1) {
+      ++fired;
+      EXPECT_TRUE(r_on.certified);
+      EXPECT_NE(r_off.status, SolveStatus::kOptimal) << "seed " << seed;
+      if (r_off.status == SolveStatus::kInfeasible) ++agreed;
+    } else if (r_off.status == SolveStatus::kOptimal && r_on.status == SolveStatus::kOptimal) {
+      EXPECT_NEAR(r_on.objective, r_off.objective, 1e-9);
+    }
+  }
+  EXPECT_GE(fired, 4);
+  EXPECT_GE(agreed, 2);
+  // rect N = 200, seed 1: the union cannot hold 200 robots with the CoM that far left.
+  const FormationResult r =
+      closest_balanced_formation(benchmark_instance(InstanceShape::kRectangles, 200, 1));
+  EXPECT_EQ(r.status, SolveStatus::kInfeasible);
+  EXPECT_TRUE(r.certified);
 }
 
 }  // namespace

@@ -45,6 +45,9 @@ struct Settings {
   double reduced_cost_tightening = 1;  // 0 or 1
   // Root cuts q_i in conv(F) (cuts.h).
   double hull_cuts = 1;  // 0 or 1
+  // Packing bound before the root (packing.h): the strips of F cannot hold N robots with the
+  // centroid c (K = 4 only), a proof of infeasibility in exact arithmetic.
+  double packing_bound = 1;  // 0 or 1
   // A constraint counts as satisfied by an LP point when violated by at most this (metres).
   double feasibility_tolerance = 1e-9;
   // Exact certification (rational re-solve of the final leaf, safe bounds of every leaf).
