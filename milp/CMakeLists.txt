@@ -15,6 +15,7 @@ add_library(formbench_milp
   src/heuristics.cc
   src/cuts.cc
   src/packing.cc
+  src/lattice.cc
   src/propagation.cc
   src/exact.cc
   src/rounding.cc

@@ -41,6 +41,9 @@ const std::vector<OptionInfo>& settings_table() {
       {"packing-bound",
        "1: infeasible when F's strips cannot hold N robots with centroid c, 0: off", 0.0, 1.0, 1.0,
        &Settings::packing_bound},
+      {"lattice-start",
+       "1: a first formation from grid points when the face search has none, 0: off", 0.0, 1.0, 1.0,
+       &Settings::lattice_start},
       {"feasibility-tolerance", "violation (metres) below which an LP point is accepted", 1e-12,
        1e-4, 1e-9, &Settings::feasibility_tolerance},
   };
@@ -58,10 +61,13 @@ void validate_settings(const Settings& s) {
           "option --strong-branching must be an integer");
   require(s.face_search_nodes == std::floor(s.face_search_nodes),
           "option --face-search-nodes must be an integer");
-  require(s.reduced_cost_tightening == std::floor(s.reduced_cost_tightening) &&
-              s.hull_cuts == std::floor(s.hull_cuts) &&
-              s.packing_bound == std::floor(s.packing_bound),
-          "options --reduced-cost-tightening, --hull-cuts and --packing-bound must be 0 or 1");
+  require(
+      s.reduced_cost_tightening == std::floor(s.reduced_cost_tightening) &&
+          s.hull_cuts == std::floor(s.hull_cuts) &&
+          s.packing_bound == std::floor(s.packing_bound) &&
+          s.lattice_start == std::floor(s.lattice_start),
+      "options --reduced-cost-tightening, --hull-cuts, --packing-bound and --lattice-start must "
+      "be 0 or 1");
   require(s.spacing_facets == std::floor(s.spacing_facets),
           "option --spacing-facets must be an integer");
 }

@@ -10,6 +10,7 @@
 #include "cuts.h"
 #include "debug_solution.h"
 #include "heuristics.h"
+#include "lattice.h"
 #include "node_lp.h"
 #include "node_queue.h"
 #include "packing.h"
@@ -143,6 +144,12 @@ FormationResult BranchAndBound::run() {
     if (std::getenv("FORMBENCH_MILP_TRACE"))
       std::fprintf(stderr, "face search: %ld LPs, %s, root bound %.12g, %.3f s\n", h.nodes,
                    h.found ? "found" : "none", st_.open[0]->bound, st_.clock.elapsed());
+  }
+  if (st_.open[0] && st_.incumbent.value == HUGE_VAL && st_.s.lattice_start != 0) {
+    const LatticeStats l = lattice_start(st_);
+    if (std::getenv("FORMBENCH_MILP_TRACE"))
+      std::fprintf(stderr, "lattice start: %ld LPs, %s, objective %.12g, %.3f s\n", l.lps,
+                   l.found ? "found" : "none", st_.incumbent.value, st_.clock.elapsed());
   }
   SolveStatus stop = SolveStatus::kOptimal;
   while (!queue_.empty()) {

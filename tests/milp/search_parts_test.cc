@@ -9,12 +9,14 @@
 
 #include <algorithm>
 #include <chrono>
+#include <numeric>
 
 #include "formbench/lib/instance.h"
 #include "formbench/lib/random.h"
 #include "formbench/lib/scene.h"
 #include "formbench/milp/formation.h"
 #include "formbench/milp/instances.h"
+#include "milp/src/lattice.h"
 #include "milp/src/model.h"
 #include "tests/milp/feasibility_checker_test_helper.h"
 
@@ -217,6 +219,70 @@ TEST(SearchParts, PackingBoundNeverContradictsTheSearch) {
       closest_balanced_formation(benchmark_instance(InstanceShape::kRectangles, 200, 1));
   EXPECT_EQ(r.status, SolveStatus::kInfeasible);
   EXPECT_TRUE(r.certified);
+}
+
+}  // namespace
+}  // namespace formbench::milp
+
+namespace formbench::milp {
+namespace {
+
+// The assignment of the lattice start is optimal: brute force over all injections.
+TEST(SearchParts, LatticeAssignmentIsOptimal) {
+  Rng rng = Rng::stream(5, 0x61737367);  // "assg"
+  for (int trial = 0; trial < 50; ++trial) {
+    const int rows = 1 + static_cast<int>(trial % 4), cols = rows + static_cast<int>(trial % 3);
+    std::vector<double> cost(rows * cols);
+    for (double& c : cost) c = rng.uniform(-1, 1);
+    const std::vector<int> col = detail::min_cost_assignment(cost, rows, cols);
+    double got = 0;
+    std::vector<char> used(cols, 0);
+    for (int i = 0; i < rows; ++i) {
+      ASSERT_GE(col[i], 0);
+      ASSERT_FALSE(used[col[i]]);
+      used[col[i]] = 1;
+      got += cost[i * cols + col[i]];
+    }
+    std::vector<int> perm(cols);
+    std::iota(perm.begin(), perm.end(), 0);
+    double best = HUGE_VAL;
+    do {
+      double v = 0;
+      for (int i = 0; i < rows; ++i) v += cost[i * cols + perm[i]];
+      best = std::min(best, v);
+    } while (std::next_permutation(perm.begin(), perm.end()));
+    EXPECT_NEAR(got, best, 1e-12);
+  }
+}
+
+// With the face search off the lattice start gives the first incumbent; the certified optimum
+// is the same as without it. On rect N = 200 seed 2 (the dive alone finds nothing in 10 s) it
+// gives a formation that passes the exact and the independent checks.
+TEST(SearchParts, LatticeStartKeepsTheOptimumAndFindsCrowdedFormations) {
+  std::vector<Instance> insts = {benchmark_instance(InstanceShape::kRectangles, 20, 2),
+                                 benchmark_instance(InstanceShape::kRectangles, 20, 7),
+                                 benchmark_instance(InstanceShape::kStar, 10, 14),
+                                 e_scene(Env::kE1, 5, 3), e_scene(Env::kE5, 6, 2)};
+  for (size_t k = 0; k < insts.size(); ++k) {
+    SCOPED_TRACE("instance " + std::to_string(k));
+    Settings on = parts(false, true, true), off = on;
+    off.lattice_start = 0;
+    const FormationResult a = closest_balanced_formation(insts[k], on);
+    const FormationResult b = closest_balanced_formation(insts[k], off);
+    expect_certified(insts[k], a);
+    expect_certified(insts[k], b);
+    EXPECT_NEAR(a.objective, b.objective, 1e-7);
+  }
+  const Instance big = benchmark_instance(InstanceShape::kRectangles, 200, 2);
+  Settings s = default_settings();
+  s.node_limit = 1;
+  s.time_limit_s = 60;
+  const FormationResult r = closest_balanced_formation(big, s);
+  ASSERT_EQ(r.status, SolveStatus::kNodeLimit);
+  ASSERT_TRUE(std::isfinite(r.objective));
+  EXPECT_TRUE(r.exact_feasible);
+  EXPECT_EQ(testing::feasibility_problem(big, r.targets), "");
+  EXPECT_EQ(exact_feasibility_violation(big, r.exact_targets), "");
 }
 
 }  // namespace

@@ -48,6 +48,9 @@ struct Settings {
   // Packing bound before the root (packing.h): the strips of F cannot hold N robots with the
   // centroid c (K = 4 only), a proof of infeasibility in exact arithmetic.
   double packing_bound = 1;  // 0 or 1
+  // Lattice start (lattice.h): when the optimal-face search finds no formation, one is built
+  // from grid points of pitch s and an LP repair, as the first incumbent (K = 4 only).
+  double lattice_start = 1;  // 0 or 1
   // A constraint counts as satisfied by an LP point when violated by at most this (metres).
   double feasibility_tolerance = 1e-9;
   // Exact certification (rational re-solve of the final leaf, safe bounds of every leaf).
