@@ -34,13 +34,15 @@ class FaceSearch {
   FaceSearch(SearchState& st, double face_bound, long budget)
       : st_(st), face_bound_(face_bound), budget_(budget) {}
 
-  bool dfs(std::vector<Decision>& dec, const Basis& parent, int parent_rows) {
+  // parent_factor: the parent's factored basis (children start from it without refactoring).
+  bool dfs(std::vector<Decision>& dec, const Basis& parent, int parent_rows,
+           const BasisFactor* parent_factor) {
     if (stats.nodes >= budget_ || st_.out_of_time()) return false;
     ++stats.nodes;
     LpResult lp;
     int rows = 0;
     if (solve_node_lp(st_.model, dec, &parent, parent_rows, st_.s.lp, &lp, &rows,
-                      &st_.lp_iterations) != LpStatus::kOptimal)
+                      &st_.lp_iterations, parent_factor) != LpStatus::kOptimal)
       return false;
     // Face points all cost the root bound; anything above it is a numerical stray.
     if (lp.objective > face_bound_ + 1e-9 * std::max(1.0, std::fabs(face_bound_))) return false;
@@ -60,9 +62,11 @@ class FaceSearch {
     std::iota(order.begin(), order.end(), 0);
     std::stable_sort(order.begin(), order.end(),
                      [&](size_t a, size_t c) { return viol[a] < viol[c]; });
+    BasisFactor f;
+    const BasisFactor* factor = factor_node(st_.model, dec, lp.basis, st_.s.lp, &f) ? &f : nullptr;
     for (size_t c : order) {
       dec.push_back(children[c]);
-      const bool found = dfs(dec, lp.basis, rows);
+      const bool found = dfs(dec, lp.basis, rows, factor);
       dec.pop_back();
       if (found) return true;
       if (stats.nodes >= budget_) return false;
@@ -90,7 +94,7 @@ HeuristicStats optimal_face_search(SearchState& st, const OpenNode& root, long n
     if (d[c] < -tau) dec.push_back({Decision::kColumnBound, c, 1, 0, root.x[c]});
   }
   FaceSearch search(st, root.bound, node_budget);
-  search.dfs(dec, root.basis, root.rows);
+  search.dfs(dec, root.basis, root.rows, nullptr);
   return search.stats;
 }
 
