@@ -44,6 +44,8 @@ const std::vector<OptionInfo>& settings_table() {
       {"lattice-start",
        "1: a first formation from grid points when the face search has none, 0: off", 0.0, 1.0, 1.0,
        &Settings::lattice_start},
+      {"guided-dive", "1: dive from the root towards every new incumbent (improvement), 0: off",
+       0.0, 1.0, 1.0, &Settings::guided_dive},
       {"feasibility-tolerance", "violation (metres) below which an LP point is accepted", 1e-12,
        1e-4, 1e-9, &Settings::feasibility_tolerance},
   };
@@ -61,13 +63,13 @@ void validate_settings(const Settings& s) {
           "option --strong-branching must be an integer");
   require(s.face_search_nodes == std::floor(s.face_search_nodes),
           "option --face-search-nodes must be an integer");
-  require(
-      s.reduced_cost_tightening == std::floor(s.reduced_cost_tightening) &&
-          s.hull_cuts == std::floor(s.hull_cuts) &&
-          s.packing_bound == std::floor(s.packing_bound) &&
-          s.lattice_start == std::floor(s.lattice_start),
-      "options --reduced-cost-tightening, --hull-cuts, --packing-bound and --lattice-start must "
-      "be 0 or 1");
+  require(s.reduced_cost_tightening == std::floor(s.reduced_cost_tightening) &&
+              s.hull_cuts == std::floor(s.hull_cuts) &&
+              s.packing_bound == std::floor(s.packing_bound) &&
+              s.lattice_start == std::floor(s.lattice_start) &&
+              s.guided_dive == std::floor(s.guided_dive),
+          "options --reduced-cost-tightening, --hull-cuts, --packing-bound, --lattice-start and "
+          "--guided-dive must be 0 or 1");
   require(s.spacing_facets == std::floor(s.spacing_facets),
           "option --spacing-facets must be an integer");
 }

@@ -82,7 +82,79 @@ class FaceSearch {
   long budget_;
 };
 
+// The region of F holding g with the most box slack (-1: none within tol).
+int guide_region(const Model& m, Vec2 g, double tol) {
+  int best = -1;
+  double slack = -HUGE_VAL;
+  for (int k = 0; k < static_cast<int>(m.regions.size()); ++k) {
+    if (region_violation(m.regions[k], g) > tol) continue;
+    const Box& b = m.regions[k].box;
+    const double sl = std::min({g.x - b.min.x, b.max.x - g.x, g.y - b.min.y, b.max.y - g.y});
+    if (sl > slack) {
+      slack = sl;
+      best = k;
+    }
+  }
+  return best;
+}
+
+// One guided pass from the root towards guide g; true when it ends at a cheaper formation.
+bool guided_pass(SearchState& st, const std::vector<Vec2>& g, const Basis& root_basis,
+                 int root_rows, HeuristicStats* stats) {
+  const Model& m = st.model;
+  const double tol = st.s.feasibility_tolerance;
+  std::vector<Decision> dec;
+  std::vector<char> fixed(m.n, 0);
+  Basis basis = root_basis;
+  int rows = root_rows;
+  for (int round = 0; round < 100 && !st.out_of_time(); ++round) {
+    LpResult lp;
+    int new_rows = 0;
+    ++stats->nodes;
+    if (solve_node_lp(m, dec, &basis, rows, st.s.lp, &lp, &new_rows, &st.lp_iterations) !=
+        LpStatus::kOptimal)
+      return false;
+    if (lp.objective >= st.incumbent.value - st.prune_tolerance()) return false;
+    basis = std::move(lp.basis);
+    rows = new_rows;
+    const std::vector<Vec2> q = targets_of(m, lp.x);
+    const size_t before = dec.size();
+    for (int i = 0; i < m.n; ++i) {
+      if (fixed[i]) continue;
+      double v = HUGE_VAL;
+      for (const Region& r : m.regions) v = std::min(v, region_violation(r, q[i]));
+      if (!(v > tol)) continue;
+      const int k = guide_region(m, g[i], 1e-7);
+      if (k < 0) return false;
+      dec.push_back({Decision::kRegion, i, -1, k});
+      fixed[i] = 1;
+    }
+    for (const PairViolation& p : violated_pairs(m, dec, q, tol)) {
+      int best = 0;
+      for (int k = 1; k < static_cast<int>(m.facets.size()); ++k)
+        if (dot(m.facets[k], g[p.i] - g[p.j]) > dot(m.facets[best], g[p.i] - g[p.j])) best = k;
+      if (dot(m.facets[best], g[p.i] - g[p.j]) < m.spacing - 1e-7) return false;
+      dec.push_back({Decision::kSpacing, p.i, p.j, best});
+    }
+    if (dec.size() == before) {
+      st.incumbent = {lp.objective, dec, lp.x, basis, rows};
+      return true;
+    }
+  }
+  return false;
+}
+
 }  // namespace
+
+HeuristicStats guided_dive(SearchState& st, const Basis& root_basis, int root_rows, int passes) {
+  HeuristicStats stats;
+  for (int p = 0; p < passes && st.incumbent.value < HUGE_VAL; ++p) {
+    const std::vector<Vec2> g = targets_of(st.model, st.incumbent.x);
+    if (!guided_pass(st, g, root_basis, root_rows, &stats)) break;
+    stats.found = true;
+  }
+  return stats;
+}
 
 HeuristicStats optimal_face_search(SearchState& st, const OpenNode& root, long node_budget) {
   const std::vector<double> d = reduced_costs(st.model, {}, root.dual);

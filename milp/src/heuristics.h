@@ -24,6 +24,14 @@ struct HeuristicStats {
 // duals) for at most node_budget LP solves; sets st.incumbent when it finds a formation.
 HeuristicStats optimal_face_search(SearchState& st, const OpenNode& root, long node_budget);
 
+// Guided dive (improvement heuristic). From the root LP (basis root_basis, root_rows rows),
+// re-solves the node LP while its point violates anything, each round adding at once, for every
+// violation, the disjunct the incumbent satisfies (the region of its target with the most
+// slack; the facet along which its pair is farthest apart). Every decision holds at the
+// incumbent, so every LP is feasible and costs at most the incumbent; the formation it ends at
+// replaces the incumbent when cheaper, and the dive is repeated from it (at most passes times).
+HeuristicStats guided_dive(SearchState& st, const Basis& root_basis, int root_rows, int passes);
+
 // Reduced costs d = c - A^T y of the node LP of decisions (cost 1 on every column).
 std::vector<double> reduced_costs(const Model& m, const std::vector<Decision>& dec,
                                   const Eigen::VectorXd& dual);

@@ -50,10 +50,23 @@ class BranchAndBound {
   // Branches on the open node id (taken out of st_.open); children are queued, the best one
   // is the dive's next node.
   void branch(long id, const std::vector<Decision>& dec, const OpenNode& node);
+  // The guided dive from the root towards a new incumbent (Settings::guided_dive).
+  void improve_incumbent(const char* source);
 
   SearchState st_;
   NodeQueue queue_;
+  Basis root_basis_;
+  int root_rows_ = 0;
 };
+
+void BranchAndBound::improve_incumbent(const char* source) {
+  if (st_.s.guided_dive == 0 || root_basis_.empty()) return;
+  const double before = st_.incumbent.value;
+  const HeuristicStats h = guided_dive(st_, root_basis_, root_rows_, 5);
+  if (std::getenv("FORMBENCH_MILP_TRACE"))
+    std::fprintf(stderr, "guided dive after %s: %ld LPs, %.12g -> %.12g, %.3f s\n", source, h.nodes,
+                 before, st_.incumbent.value, st_.clock.elapsed());
+}
 
 // Registers an evaluated node: prunes it, takes it as incumbent, or keeps it open. Returns
 // true when the node stays open.
@@ -78,6 +91,7 @@ bool BranchAndBound::admit(long id, const std::vector<Decision>& dec, LpResult& 
   if (b.i < 0) {
     st_.incumbent = {lp.objective, dec, lp.x, lp.basis, rows};
     close_leaf(st_, dec, lp.row_dual, false);
+    improve_incumbent("tree");
     return false;
   }
   auto node = std::make_unique<OpenNode>();
@@ -135,6 +149,10 @@ FormationResult BranchAndBound::run() {
     LpResult lp;
     int rows = 0;
     const LpStatus status = solve_root_with_cuts(st_, &lp, &rows);
+    if (status == LpStatus::kOptimal) {
+      root_basis_ = lp.basis;
+      root_rows_ = rows;
+    }
     if (admit(0, {}, lp, status, rows)) queue_.push(st_.open[0]->bound, 0);
   }
   if (st_.open[0] && st_.s.face_search_nodes > 0) {
@@ -150,6 +168,7 @@ FormationResult BranchAndBound::run() {
     if (std::getenv("FORMBENCH_MILP_TRACE"))
       std::fprintf(stderr, "lattice start: %ld LPs, %s, objective %.12g, %.3f s\n", l.lps,
                    l.found ? "found" : "none", st_.incumbent.value, st_.clock.elapsed());
+    if (l.found) improve_incumbent("lattice start");
   }
   SolveStatus stop = SolveStatus::kOptimal;
   while (!queue_.empty()) {

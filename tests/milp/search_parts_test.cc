@@ -255,8 +255,8 @@ TEST(SearchParts, LatticeAssignmentIsOptimal) {
   }
 }
 
-// With the face search off the lattice start gives the first incumbent; the certified optimum
-// is the same as without it. On rect N = 200 seed 2 (the dive alone finds nothing in 10 s) it
+// With the face search off the lattice start gives the first incumbent and the guided dive
+// improves every new one; the certified optimum is the same as with both off. On rect N = 200 seed 2 (the dive alone finds nothing in 10 s) it
 // gives a formation that passes the exact and the independent checks.
 TEST(SearchParts, LatticeStartKeepsTheOptimumAndFindsCrowdedFormations) {
   std::vector<Instance> insts = {benchmark_instance(InstanceShape::kRectangles, 20, 2),
@@ -267,6 +267,7 @@ TEST(SearchParts, LatticeStartKeepsTheOptimumAndFindsCrowdedFormations) {
     SCOPED_TRACE("instance " + std::to_string(k));
     Settings on = parts(false, true, true), off = on;
     off.lattice_start = 0;
+    off.guided_dive = 0;
     const FormationResult a = closest_balanced_formation(insts[k], on);
     const FormationResult b = closest_balanced_formation(insts[k], off);
     expect_certified(insts[k], a);

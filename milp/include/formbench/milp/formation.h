@@ -51,6 +51,9 @@ struct Settings {
   // Lattice start (lattice.h): when the optimal-face search finds no formation, one is built
   // from grid points of pitch s and an LP repair, as the first incumbent (K = 4 only).
   double lattice_start = 1;  // 0 or 1
+  // Guided dive (heuristics.h) from the root towards every new incumbent, an improvement
+  // heuristic.
+  double guided_dive = 1;  // 0 or 1
   // A constraint counts as satisfied by an LP point when violated by at most this (metres).
   double feasibility_tolerance = 1e-9;
   // Exact certification (rational re-solve of the final leaf, safe bounds of every leaf).
