@@ -45,7 +45,7 @@ const std::vector<OptionInfo>& settings_table() {
        "1: a first formation from grid points when the face search has none, 0: off", 0.0, 1.0, 1.0,
        &Settings::lattice_start},
       {"guided-dive", "1: dive from the root towards every new incumbent (improvement), 0: off",
-       0.0, 1.0, 1.0, &Settings::guided_dive},
+       0.0, 1.0, 0.0, &Settings::guided_dive},
       {"feasibility-tolerance", "violation (metres) below which an LP point is accepted", 1e-12,
        1e-4, 1e-9, &Settings::feasibility_tolerance},
   };

@@ -256,8 +256,9 @@ TEST(SearchParts, LatticeAssignmentIsOptimal) {
 }
 
 // With the face search off the lattice start gives the first incumbent and the guided dive
-// improves every new one; the certified optimum is the same as with both off. On rect N = 200 seed 2 (the dive alone finds nothing in 10 s) it
-// gives a formation that passes the exact and the independent checks.
+// improves every new one; the certified optimum is the same as with both off. On rect N = 200 seed
+// 2 (the dive alone finds nothing in 10 s) it gives a formation that passes the exact and the
+// independent checks.
 TEST(SearchParts, LatticeStartKeepsTheOptimumAndFindsCrowdedFormations) {
   std::vector<Instance> insts = {benchmark_instance(InstanceShape::kRectangles, 20, 2),
                                  benchmark_instance(InstanceShape::kRectangles, 20, 7),
@@ -266,6 +267,7 @@ TEST(SearchParts, LatticeStartKeepsTheOptimumAndFindsCrowdedFormations) {
   for (size_t k = 0; k < insts.size(); ++k) {
     SCOPED_TRACE("instance " + std::to_string(k));
     Settings on = parts(false, true, true), off = on;
+    on.guided_dive = 1;
     off.lattice_start = 0;
     off.guided_dive = 0;
     const FormationResult a = closest_balanced_formation(insts[k], on);
@@ -277,7 +279,7 @@ TEST(SearchParts, LatticeStartKeepsTheOptimumAndFindsCrowdedFormations) {
   const Instance big = benchmark_instance(InstanceShape::kRectangles, 200, 2);
   Settings s = default_settings();
   s.node_limit = 1;
-  s.time_limit_s = 60;
+  s.time_limit_s = 600;  // a few seconds on an idle host; the limit only guards a hang
   const FormationResult r = closest_balanced_formation(big, s);
   ASSERT_EQ(r.status, SolveStatus::kNodeLimit);
   ASSERT_TRUE(std::isfinite(r.objective));

@@ -52,8 +52,10 @@ struct Settings {
   // from grid points of pitch s and an LP repair, as the first incumbent (K = 4 only).
   double lattice_start = 1;  // 0 or 1
   // Guided dive (heuristics.h) from the root towards every new incumbent, an improvement
-  // heuristic.
-  double guided_dive = 1;  // 0 or 1
+  // heuristic. Off by default: it finds better formations where the tree finds none (rect
+  // N = 200) but its early near-optimal incumbents made the tree larger on rect N = 100 (seed 5:
+  // 2497 -> 8565 nodes), see milp/README.md.
+  double guided_dive = 0;  // 0 or 1
   // A constraint counts as satisfied by an LP point when violated by at most this (metres).
   double feasibility_tolerance = 1e-9;
   // Exact certification (rational re-solve of the final leaf, safe bounds of every leaf).
