@@ -45,6 +45,17 @@ struct Settings {
   double reduced_cost_tightening = 1;  // 0 or 1
   // Root cuts q_i in conv(F) (cuts.h).
   double hull_cuts = 1;  // 0 or 1
+  // Packing bound before the root (packing.h): the strips of F cannot hold N robots with the
+  // centroid c (K = 4 only), a proof of infeasibility in exact arithmetic.
+  double packing_bound = 1;  // 0 or 1
+  // Lattice start (lattice.h): when the optimal-face search finds no formation, one is built
+  // from grid points of pitch s and an LP repair, as the first incumbent (K = 4 only).
+  double lattice_start = 1;  // 0 or 1
+  // Guided dive (heuristics.h) from the root towards every new incumbent, an improvement
+  // heuristic. Off by default: it finds better formations where the tree finds none (rect
+  // N = 200) but its early near-optimal incumbents made the tree larger on rect N = 100 (seed 5:
+  // 2497 -> 8565 nodes), see milp/README.md.
+  double guided_dive = 0;  // 0 or 1
   // A constraint counts as satisfied by an LP point when violated by at most this (metres).
   double feasibility_tolerance = 1e-9;
   // Exact certification (rational re-solve of the final leaf, safe bounds of every leaf).
