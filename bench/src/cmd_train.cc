@@ -53,8 +53,10 @@ void add_train_commands(CLI::App& app, Action* action) {
                   "Stop after this many updates of this invocation (resume later)");
   cmd->add_option("--time-limit", o->time_limit,
                   "Start no update that would end after this many seconds (0: no limit)");
-  cmd->add_flag("--benchmark", o->benchmark,
-                "Time one update and the GEMM peak; print JSON (no files written)");
+  cmd->add_flag(
+      "--benchmark", o->benchmark,
+      "Time a second update (after a warm-up one) and the GEMM peak; print JSON (no files "
+      "written)");
   cmd->add_flag("--quiet", o->quiet, "No progress lines");
   on_run(cmd, action, [o]() {
     require(std::isfinite(o->time_limit) && o->time_limit >= 0, "--time-limit must be >= 0");

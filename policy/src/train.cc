@@ -686,7 +686,10 @@ nlohmann::json benchmark_training(const TrainSettings& s) {
   const int threads = std::max(1, std::min(s.jobs, s.grad_chunks));
   const double peak = measure_gemm_peak(1024, 5, threads);
   Trainer tr(s);
-  const UpdateStats st = tr.update(0);
+  // The first update pays for first touches (workspaces, page faults, cold caches) and is not
+  // what the other updates of a run cost: time the second one, and report the first beside it.
+  const UpdateStats first = tr.update(0);
+  const UpdateStats st = tr.update(1);
   const MlpShape a = actor_shape(s), c = critic_shape(s);
   double macs_a = 0, macs_c = 0;
   for (int k = 0; k < a.layers(); ++k)
@@ -719,6 +722,8 @@ nlohmann::json benchmark_training(const TrainSettings& s) {
           {"update_gflops", gflops},
           {"update_share_of_peak", gflops / peak},
           {"seconds_per_update", st.rollout_s + st.update_s},
+          {"timed_update", 2},
+          {"first_update_s", first.rollout_s + first.update_s},
           {"training_env_steps_per_s", env_steps / (st.rollout_s + st.update_s)}};
 }
 

@@ -398,6 +398,21 @@ TEST(TrainCli, TwoUpdateSmokeTrainingThenEval) {
   EXPECT_EQ(r.exit_code, 0) << r.err;
 }
 
+TEST(TrainCli, BenchmarkTimesTheSecondUpdate) {
+  const CommandResult r = run_command_for_test(
+      std::string(FORMBENCH_BINARY) +
+      " train --n 3 --envs 4 --episode-steps 15 --hidden 16 --minibatch 20 --epochs 2 --benchmark");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["timed_update"], 2);
+  EXPECT_GT(j["first_update_s"].get<double>(), 0);
+  const double update_s = j["update_s"].get<double>();
+  ASSERT_GT(update_s, 0);
+  EXPECT_NEAR(j["update_gflops"].get<double>() * update_s, j["update_tflop"].get<double>() * 1e3,
+              1e-9 * j["update_tflop"].get<double>() * 1e3);
+  EXPECT_DOUBLE_EQ(j["seconds_per_update"].get<double>(), j["rollout_s"].get<double>() + update_s);
+}
+
 TEST(TrainCli, BadInputExitsWithTwo) {
   const std::string bin = FORMBENCH_BINARY;
   const std::string dir = temp_dir("cli_bad");
