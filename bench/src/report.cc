@@ -448,8 +448,16 @@ std::string method_display_name(const std::string& method) {
   if (colon != std::string::npos) {
     const std::string family = method.substr(0, colon);
     const std::string arg = method.substr(colon + 1);
-    if (family == "policy")
-      return "Policy (" + std::filesystem::path(arg).filename().string() + ")";
+    if (family == "policy") {
+      // `formbench train` names every weights file actor.safetensors: name such a policy by its
+      // folder (mappo_n5_w512_u125), so two trained policies in one table stay apart.
+      const std::filesystem::path path(arg);
+      const std::string parent = path.parent_path().filename().string();
+      if (path.filename() == "actor.safetensors" && !parent.empty() && parent != "." &&
+          parent != "..")
+        return "Policy (" + parent + ")";
+      return "Policy (" + path.filename().string() + ")";
+    }
     if (family == "scripted") return "Scripted (" + arg + ")";
   }
   return method;

@@ -165,6 +165,18 @@ TEST(ReportTable4, MarkdownRowsHaveACellPerNAndBoldTheBest) {
   EXPECT_NE(md.find("**"), std::string::npos);
 }
 
+TEST(ReportNames, TrainedPoliciesAreNamedByTheirFolder) {
+  EXPECT_EQ(method_display_name("policy:results/policies/mappo_n5_w512_u125/actor.safetensors"),
+            "Policy (mappo_n5_w512_u125)");
+  EXPECT_NE(method_display_name("policy:runs/a/actor.safetensors"),
+            method_display_name("policy:runs/b/actor.safetensors"));
+  EXPECT_EQ(method_display_name("policy:actor.safetensors"), "Policy (actor.safetensors)");
+  EXPECT_EQ(method_display_name("policy:./actor.safetensors"), "Policy (actor.safetensors)");
+  EXPECT_EQ(method_display_name("policy:exported/actor_n5.safetensors"),
+            "Policy (actor_n5.safetensors)");
+  EXPECT_EQ(method_display_name("scripted:load-feedback"), "Scripted (load-feedback)");
+}
+
 TEST(ReportTable3, LatexHasOneRowPerEnvironmentAndTwoColumnsPerN) {
   const Fixture f = make_fixture(StudyKind::kTable3);
   const std::string tex = table_latex(f.settings, summarize(f.settings, f.records));
