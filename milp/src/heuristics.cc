@@ -82,22 +82,6 @@ class FaceSearch {
   long budget_;
 };
 
-// The region of F holding g with the most box slack (-1: none within tol).
-int guide_region(const Model& m, Vec2 g, double tol) {
-  int best = -1;
-  double slack = -HUGE_VAL;
-  for (int k = 0; k < static_cast<int>(m.regions.size()); ++k) {
-    if (region_violation(m.regions[k], g) > tol) continue;
-    const Box& b = m.regions[k].box;
-    const double sl = std::min({g.x - b.min.x, b.max.x - g.x, g.y - b.min.y, b.max.y - g.y});
-    if (sl > slack) {
-      slack = sl;
-      best = k;
-    }
-  }
-  return best;
-}
-
 // One guided pass from the root towards guide g; true when it ends at a cheaper formation.
 bool guided_pass(SearchState& st, const std::vector<Vec2>& g, const Basis& root_basis,
                  int root_rows, HeuristicStats* stats) {
@@ -124,17 +108,15 @@ bool guided_pass(SearchState& st, const std::vector<Vec2>& g, const Basis& root_
       double v = HUGE_VAL;
       for (const Region& r : m.regions) v = std::min(v, region_violation(r, q[i]));
       if (!(v > tol)) continue;
-      const int k = guide_region(m, g[i], 1e-7);
+      const int k = roomiest_region(m, g[i], 1e-7);
       if (k < 0) return false;
       dec.push_back({Decision::kRegion, i, -1, k});
       fixed[i] = 1;
     }
     for (const PairViolation& p : violated_pairs(m, dec, q, tol)) {
-      int best = 0;
-      for (int k = 1; k < static_cast<int>(m.facets.size()); ++k)
-        if (dot(m.facets[k], g[p.i] - g[p.j]) > dot(m.facets[best], g[p.i] - g[p.j])) best = k;
-      if (dot(m.facets[best], g[p.i] - g[p.j]) < m.spacing - 1e-7) return false;
-      dec.push_back({Decision::kSpacing, p.i, p.j, best});
+      const int k = widest_facet(m, g[p.i], g[p.j], m.spacing - 1e-7);
+      if (k < 0) return false;
+      dec.push_back({Decision::kSpacing, p.i, p.j, k});
     }
     if (dec.size() == before) {
       st.incumbent = {lp.objective, dec, lp.x, basis, rows};
@@ -145,6 +127,34 @@ bool guided_pass(SearchState& st, const std::vector<Vec2>& g, const Basis& root_
 }
 
 }  // namespace
+
+int roomiest_region(const Model& m, Vec2 g, double tol) {
+  int best = -1;
+  double slack = -HUGE_VAL;
+  for (int k = 0; k < static_cast<int>(m.regions.size()); ++k) {
+    if (region_violation(m.regions[k], g) > tol) continue;
+    const Box& b = m.regions[k].box;
+    const double sl = std::min({g.x - b.min.x, b.max.x - g.x, g.y - b.min.y, b.max.y - g.y});
+    if (sl > slack) {
+      slack = sl;
+      best = k;
+    }
+  }
+  return best;
+}
+
+int widest_facet(const Model& m, Vec2 a, Vec2 b, double min_apart) {
+  int best = -1;
+  double apart = -HUGE_VAL;
+  for (int k = 0; k < static_cast<int>(m.facets.size()); ++k) {
+    const double d = dot(m.facets[k], a - b);
+    if (d >= apart) {  // ties: the last such facet
+      apart = d;
+      best = k;
+    }
+  }
+  return apart >= min_apart ? best : -1;
+}
 
 HeuristicStats guided_dive(SearchState& st, const Basis& root_basis, int root_rows, int passes) {
   HeuristicStats stats;

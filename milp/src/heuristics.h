@@ -32,6 +32,13 @@ HeuristicStats optimal_face_search(SearchState& st, const OpenNode& root, long n
 // replaces the incumbent when cheaper, and the dive is repeated from it (at most passes times).
 HeuristicStats guided_dive(SearchState& st, const Basis& root_basis, int root_rows, int passes);
 
+// The region of F holding g (violation at most tol) with the most box slack; -1: none.
+int roomiest_region(const Model& m, Vec2 g, double tol);
+
+// The spacing facet k maximising n_k . (a - b) (the last one on ties), if that reaches
+// min_apart; -1 otherwise.
+int widest_facet(const Model& m, Vec2 a, Vec2 b, double min_apart);
+
 // Reduced costs d = c - A^T y of the node LP of decisions (cost 1 on every column).
 std::vector<double> reduced_costs(const Model& m, const std::vector<Decision>& dec,
                                   const Eigen::VectorXd& dual);

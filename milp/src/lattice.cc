@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "branching.h"
+#include "heuristics.h"
 #include "node_lp.h"
 
 namespace formbench::milp::detail {
@@ -117,39 +118,14 @@ std::vector<Vec2> assign_points(const Model& m, const std::vector<Vec2>& pts) {
   return q;
 }
 
-// The spacing facet along which grid points a and b are apart (K = 4 only; -1: none).
-int grid_facet(const Model& m, Vec2 a, Vec2 b) {
-  int best = -1;
-  double apart = m.spacing * (1 - 1e-9);
-  for (int k = 0; k < static_cast<int>(m.facets.size()); ++k) {
-    const double d = dot(m.facets[k], a - b);
-    if (d >= apart) {
-      apart = d;
-      best = k;
-    }
-  }
-  return best;
-}
-
 // The LP repair of step 3 from grid points g (one per robot); true when it ends feasible.
 bool repair(SearchState& st, const std::vector<Vec2>& g, LatticeStats* stats) {
   const Model& m = st.model;
   std::vector<Decision> dec;
   for (int i = 0; i < m.n; ++i) {
-    int best = -1;
-    double slack = -HUGE_VAL;
-    for (int k = 0; k < static_cast<int>(m.regions.size()); ++k) {
-      const Box& b = m.regions[k].box;
-      if (region_violation(m.regions[k], g[i]) > 0) continue;
-      const double sl =
-          std::min({g[i].x - b.min.x, b.max.x - g[i].x, g[i].y - b.min.y, b.max.y - g[i].y});
-      if (sl > slack) {
-        slack = sl;
-        best = k;
-      }
-    }
-    if (best < 0) return false;
-    dec.push_back({Decision::kRegion, i, -1, best});
+    const int k = roomiest_region(m, g[i], 0);
+    if (k < 0) return false;
+    dec.push_back({Decision::kRegion, i, -1, k});
   }
   Basis basis;
   int rows = 0;
@@ -171,7 +147,7 @@ bool repair(SearchState& st, const std::vector<Vec2>& g, LatticeStats* stats) {
       return true;
     }
     for (const PairViolation& p : pv) {
-      const int k = grid_facet(m, g[p.i], g[p.j]);
+      const int k = widest_facet(m, g[p.i], g[p.j], m.spacing * (1 - 1e-9));
       if (k < 0) return false;
       dec.push_back({Decision::kSpacing, p.i, p.j, k});
     }

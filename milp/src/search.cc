@@ -50,6 +50,8 @@ class BranchAndBound {
   // Branches on the open node id (taken out of st_.open); children are queued, the best one
   // is the dive's next node.
   void branch(long id, const std::vector<Decision>& dec, const OpenNode& node);
+  // The result of a search that stopped with status stop and open-node bound bound.
+  FormationResult finish(SolveStatus stop, double bound);
   // The guided dive from the root towards a new incumbent (Settings::guided_dive).
   void improve_incumbent(const char* source);
 
@@ -139,11 +141,7 @@ FormationResult BranchAndBound::run() {
   if (st_.s.packing_bound != 0 && packing_infeasible(st_.model, &why)) {
     if (std::getenv("FORMBENCH_MILP_TRACE"))
       std::fprintf(stderr, "packing bound: infeasible, %s\n", why.c_str());
-    FormationResult res = finish_result(st_, SolveStatus::kOptimal, HUGE_VAL);
-    debug_finish(st_, res.status, res.objective);
-    res.debug_violations = st_.debug_violations;
-    res.debug_message = st_.debug_message;
-    return res;
+    return finish(SolveStatus::kOptimal, HUGE_VAL);  // no leaf: the exact proof is the bound
   }
   {
     LpResult lp;
@@ -191,6 +189,10 @@ FormationResult BranchAndBound::run() {
   double bound = st_.incumbent.value;
   for (const auto& on : st_.open)
     if (on) bound = std::min(bound, on->bound);
+  return finish(stop, bound);
+}
+
+FormationResult BranchAndBound::finish(SolveStatus stop, double bound) {
   FormationResult res = finish_result(st_, stop, bound);
   debug_finish(st_, res.status, res.objective);
   res.debug_violations = st_.debug_violations;
