@@ -221,12 +221,6 @@ TEST(SearchParts, PackingBoundNeverContradictsTheSearch) {
   EXPECT_TRUE(r.certified);
 }
 
-}  // namespace
-}  // namespace formbench::milp
-
-namespace formbench::milp {
-namespace {
-
 // The assignment of the lattice start is optimal: brute force over all injections.
 TEST(SearchParts, LatticeAssignmentIsOptimal) {
   Rng rng = Rng::stream(5, 0x61737367);  // "assg"
