@@ -3,21 +3,24 @@
 #include <string>
 
 #include "branching.h"
+#include "symmetry.h"
 
 namespace formbench::milp::detail {
 
 void debug_start(SearchState& st) {
   if (!st.s.debug_solution) return;
+  st.debug_point = *st.s.debug_solution;
+  canonical_order(st.model, &st.debug_point);
   st.debug_objective = 0;
   for (int i = 0; i < st.model.n; ++i)
-    st.debug_objective += std::fabs(st.model.start[i].x - (*st.s.debug_solution)[i].x) +
-                          std::fabs(st.model.start[i].y - (*st.s.debug_solution)[i].y);
+    st.debug_objective += std::fabs(st.model.start[i].x - st.debug_point[i].x) +
+                          std::fabs(st.model.start[i].y - st.debug_point[i].y);
 }
 
 namespace {
 bool debug_contains(const SearchState& st, const std::vector<Decision>& dec) {
   for (const Decision& d : dec)
-    if (!decision_holds(st.model, d, *st.s.debug_solution, 1e-7)) return false;
+    if (!decision_holds(st.model, d, st.debug_point, 1e-7)) return false;
   return true;
 }
 }  // namespace

@@ -46,6 +46,10 @@ const std::vector<OptionInfo>& settings_table() {
        &Settings::lattice_start},
       {"guided-dive", "1: dive from the root towards every new incumbent (improvement), 0: off",
        0.0, 1.0, 0.0, &Settings::guided_dive},
+      {"symmetry",
+       "1: order the targets of robots starting on one side outside F's box by their starts, 0: "
+       "off",
+       0.0, 1.0, 1.0, &Settings::symmetry},
       {"feasibility-tolerance", "violation (metres) below which an LP point is accepted", 1e-12,
        1e-4, 1e-9, &Settings::feasibility_tolerance},
   };
@@ -67,9 +71,9 @@ void validate_settings(const Settings& s) {
               s.hull_cuts == std::floor(s.hull_cuts) &&
               s.packing_bound == std::floor(s.packing_bound) &&
               s.lattice_start == std::floor(s.lattice_start) &&
-              s.guided_dive == std::floor(s.guided_dive),
-          "options --reduced-cost-tightening, --hull-cuts, --packing-bound, --lattice-start and "
-          "--guided-dive must be 0 or 1");
+              s.guided_dive == std::floor(s.guided_dive) && s.symmetry == std::floor(s.symmetry),
+          "options --reduced-cost-tightening, --hull-cuts, --packing-bound, --lattice-start, "
+          "--guided-dive and --symmetry must be 0 or 1");
   require(s.spacing_facets == std::floor(s.spacing_facets),
           "option --spacing-facets must be an integer");
 }

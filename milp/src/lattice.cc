@@ -6,6 +6,7 @@
 #include "branching.h"
 #include "heuristics.h"
 #include "node_lp.h"
+#include "symmetry.h"
 
 namespace formbench::milp::detail {
 
@@ -115,6 +116,7 @@ std::vector<Vec2> assign_points(const Model& m, const std::vector<Vec2>& pts) {
   solve();
   std::vector<Vec2> q(n);
   for (int i = 0; i < n; ++i) q[i] = pts[col[i]];
+  canonical_order(m, &q);  // the order rows hold, the cost does not rise
   return q;
 }
 

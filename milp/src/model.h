@@ -19,6 +19,12 @@ struct Region {
   Ring ring;  // empty for a rectangle of a rectangle union
 };
 
+// Q_hi,c >= Q_lo,c (c: 0 x, 1 y): a symmetry-breaking order of two interchangeable robots
+// (symmetry.h).
+struct OrderRow {
+  int lo, hi, c;
+};
+
 struct Model {
   int n = 0;
   double spacing = 0;
@@ -43,6 +49,9 @@ struct Model {
   std::vector<std::pair<int, int>> hull_cuts;
   // The offset m of X = m + a - b: the start clamped into the bounding box (fixed per model).
   std::vector<Vec2> anchor;
+  // Symmetry-breaking orders (symmetry.h), rows of every node LP right after the centroid rows
+  // (before the hull cuts); empty unless the search sets them (Settings::symmetry).
+  std::vector<OrderRow> order_rows;
 };
 
 // Unit normals of a regular K-gon (K >= 3): angle 2 pi k / K, components within 1e-15 of 0 or
@@ -206,6 +215,20 @@ LpData<T> build_lp(const Model& m, const std::vector<Decision>& decisions, T mar
     lp.row_hi.push_back(rhs);
     lp.row_lo_inf.push_back(false);
     lp.row_hi_inf.push_back(false);
+  }
+  for (const OrderRow& o : m.order_rows) {
+    // Q_hi - Q_lo >= 0 with Q = m + a - b.
+    const int c = o.c;
+    lp.rows.push_back({{col_a(o.hi, c), T(1)},
+                       {col_b(o.hi, c), T(-1)},
+                       {col_a(o.lo, c), T(-1)},
+                       {col_b(o.lo, c), T(1)}});
+    const T mlo(c == 0 ? m.anchor[o.lo].x : m.anchor[o.lo].y);
+    const T mhi(c == 0 ? m.anchor[o.hi].x : m.anchor[o.hi].y);
+    lp.row_lo.push_back(mlo - mhi);
+    lp.row_hi.push_back(T(0));
+    lp.row_lo_inf.push_back(false);
+    lp.row_hi_inf.push_back(true);
   }
   for (const auto& [i, e] : m.hull_cuts) add_edge_row(m.hull, e, i, m, T(0), &lp);
   for (const Decision& d : decisions) {

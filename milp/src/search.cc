@@ -16,6 +16,7 @@
 #include "packing.h"
 #include "propagation.h"
 #include "search_api.h"
+#include "symmetry.h"
 
 namespace formbench::milp::detail {
 
@@ -42,6 +43,7 @@ class BranchAndBound {
   BranchAndBound(const Instance& inst, const Settings& s, const Clock& clock)
       : st_(inst, s, clock) {
     st_.model = make_model(inst, static_cast<int>(s.spacing_facets));
+    if (s.symmetry != 0) st_.model.order_rows = symmetry_orders(st_.model);
   }
   FormationResult run();
 

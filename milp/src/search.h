@@ -76,6 +76,9 @@ struct SearchState {
   long debug_violations = 0;
   std::string debug_message;
   double debug_objective = HUGE_VAL;
+  // The debug solution with its targets permuted to satisfy the model's order rows (symmetry.h),
+  // which some optimum of the same or lower cost does.
+  std::vector<Vec2> debug_point;
 
   double prune_tolerance() const {
     return std::max(s.absolute_gap, s.relative_gap * std::fabs(incumbent.value));

@@ -18,6 +18,7 @@
 #include "formbench/milp/instances.h"
 #include "milp/src/lattice.h"
 #include "milp/src/model.h"
+#include "milp/src/symmetry.h"
 #include "tests/milp/feasibility_checker_test_helper.h"
 
 namespace formbench::milp {
@@ -280,6 +281,135 @@ TEST(SearchParts, LatticeStartKeepsTheOptimumAndFindsCrowdedFormations) {
   EXPECT_TRUE(r.exact_feasible);
   EXPECT_EQ(testing::feasibility_problem(big, r.targets), "");
   EXPECT_EQ(exact_feasibility_violation(big, r.exact_targets), "");
+}
+
+double l1_cost(const Instance& inst, const std::vector<Vec2>& q) {
+  double c = 0;
+  for (size_t i = 0; i < q.size(); ++i)
+    c += std::fabs(inst.robots[i].x - q[i].x) + std::fabs(inst.robots[i].y - q[i].y);
+  return c;
+}
+
+// The chains of the order rows (one per class), as symmetry.h builds them.
+std::vector<std::vector<int>> order_classes(const detail::Model& m) {
+  std::vector<std::vector<int>> out;
+  for (const detail::OrderRow& o : m.order_rows) {
+    if (out.empty() || out.back().back() != o.lo) out.push_back({o.lo});
+    out.back().push_back(o.hi);
+  }
+  return out;
+}
+
+// The order rows' lemma (symmetry.h), checked by brute force: within every class the robots
+// start on one side outside F's box, no robot is in two classes, and on random targets in the
+// box the canonical order holds the rows, keeps the set of targets, and costs exactly the least
+// over all permutations within the classes.
+TEST(SearchParts, SymmetryOrderIsTheCheapestPermutation) {
+  Rng rng(5);
+  int classes_seen = 0;
+  for (int e = 1; e <= 5; ++e)
+    for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+      const Instance inst = e_scene(static_cast<Env>(e), 9, seed);
+      detail::Model m = detail::make_model(inst);
+      m.order_rows = detail::symmetry_orders(m);
+      const auto classes = order_classes(m);
+      std::vector<int> seen(m.n, 0);
+      for (const auto& cls : classes) {
+        ++classes_seen;
+        for (int i : cls) ++seen[i];
+        const Vec2 p0 = m.start[cls[0]];
+        const bool left = p0.x <= m.bbox.min.x, right = p0.x >= m.bbox.max.x;
+        const bool below = p0.y <= m.bbox.min.y, above = p0.y >= m.bbox.max.y;
+        const int same = std::count_if(cls.begin(), cls.end(), [&](int i) {
+          const Vec2 p = m.start[i];
+          return (left && p.x <= m.bbox.min.x) || (right && p.x >= m.bbox.max.x) ||
+                 (below && p.y <= m.bbox.min.y) || (above && p.y >= m.bbox.max.y);
+        });
+        EXPECT_GT(same, 0);
+      }
+      for (int v : seen) EXPECT_LE(v, 1);
+      for (int t = 0; t < 20; ++t) {
+        std::vector<Vec2> q(m.n);
+        for (Vec2& v : q)
+          v = {rng.uniform(m.bbox.min.x, m.bbox.max.x), rng.uniform(m.bbox.min.y, m.bbox.max.y)};
+        std::vector<Vec2> canon = q;
+        detail::canonical_order(m, &canon);
+        for (const detail::OrderRow& o : m.order_rows) {
+          const double lo = o.c == 0 ? canon[o.lo].x : canon[o.lo].y;
+          const double hi = o.c == 0 ? canon[o.hi].x : canon[o.hi].y;
+          EXPECT_LE(lo, hi);
+        }
+        auto key = [](Vec2 a, Vec2 b) { return a.x < b.x || (a.x == b.x && a.y < b.y); };
+        std::vector<Vec2> a = q, b = canon;
+        std::sort(a.begin(), a.end(), key);
+        std::sort(b.begin(), b.end(), key);
+        for (int i = 0; i < m.n; ++i) EXPECT_TRUE(a[i].x == b[i].x && a[i].y == b[i].y);
+        // Brute force: the least cost over all permutations within each class (classes are
+        // independent, so class by class).
+        std::vector<Vec2> cur = q;
+        for (const auto& cls : classes) {
+          if (cls.size() > 7) continue;
+          std::vector<int> perm(cls.size());
+          std::iota(perm.begin(), perm.end(), 0);
+          double least = HUGE_VAL;
+          std::vector<Vec2> arg = cur;
+          do {
+            std::vector<Vec2> r = cur;
+            for (size_t k = 0; k < cls.size(); ++k) r[cls[k]] = cur[cls[perm[k]]];
+            if (l1_cost(inst, r) < least) {
+              least = l1_cost(inst, r);
+              arg = r;
+            }
+          } while (std::next_permutation(perm.begin(), perm.end()));
+          cur = arg;
+        }
+        const double best = l1_cost(inst, cur);
+        bool small = true;
+        for (const auto& cls : classes) small = small && cls.size() <= 7;
+        EXPECT_LE(l1_cost(inst, canon), l1_cost(inst, q) + 1e-12);
+        if (small) {
+          EXPECT_NEAR(l1_cost(inst, canon), best, 1e-12);
+        }
+      }
+    }
+  EXPECT_GE(classes_seen, 20);  // scenes start the robots all around F
+}
+
+// Symmetry breaking never changes the answer: on E1-E5 scenes, stars and rectangle unions the
+// certified optimum with the order rows equals the one without, and debug-solution mode, given
+// the optimum found without them (which often breaks the order: then its canonical permutation
+// is the one checked), sees no cut-off.
+TEST(SearchParts, SymmetryKeepsTheCertifiedOptimum) {
+  std::vector<Instance> insts = {benchmark_instance(InstanceShape::kRectangles, 10, 1),
+                                 benchmark_instance(InstanceShape::kStar, 10, 14)};
+  for (int e = 1; e <= 5; ++e)
+    for (std::uint64_t seed = 1; seed <= 2; ++seed)
+      insts.push_back(e_scene(static_cast<Env>(e), 8, seed));
+  int reordered = 0;
+  for (size_t k = 0; k < insts.size(); ++k) {
+    SCOPED_TRACE("instance " + std::to_string(k));
+    Settings on = default_settings(), off = on;
+    off.symmetry = 0;
+    const FormationResult b = closest_balanced_formation(insts[k], off);
+    const FormationResult a = closest_balanced_formation(insts[k], on);
+    expect_certified(insts[k], a);
+    expect_certified(insts[k], b);
+    EXPECT_NEAR(a.objective, b.objective, 1e-7);
+    detail::Model m = detail::make_model(insts[k]);
+    m.order_rows = detail::symmetry_orders(m);
+    std::vector<Vec2> canon = b.targets;
+    detail::canonical_order(m, &canon);
+    for (size_t i = 0; i < canon.size(); ++i)
+      if (canon[i].x != b.targets[i].x || canon[i].y != b.targets[i].y) {
+        ++reordered;
+        break;
+      }
+    on.debug_solution = b.targets;
+    const FormationResult d = closest_balanced_formation(insts[k], on);
+    EXPECT_EQ(d.debug_violations, 0) << d.debug_message;
+    EXPECT_NEAR(d.objective, b.objective, 1e-7);
+  }
+  EXPECT_GE(reordered, 1);  // the debug check saw a permuted optimum at least once
 }
 
 }  // namespace

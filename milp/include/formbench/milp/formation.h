@@ -56,6 +56,9 @@ struct Settings {
   // N = 200) but its early near-optimal incumbents made the tree larger on rect N = 100 (seed 5:
   // 2497 -> 8565 nodes), see milp/README.md.
   double guided_dive = 0;  // 0 or 1
+  // Symmetry breaking (symmetry.h): robots that start on one side outside F's bounding box are
+  // interchangeable up to a 1-D assignment; their targets are ordered as their starts are.
+  double symmetry = 1;  // 0 or 1
   // A constraint counts as satisfied by an LP point when violated by at most this (metres).
   double feasibility_tolerance = 1e-9;
   // Exact certification (rational re-solve of the final leaf, safe bounds of every leaf).

@@ -1,0 +1,71 @@
+#include "symmetry.h"
+
+#include <algorithm>
+#include <array>
+#include <numeric>
+
+namespace formbench::milp::detail {
+
+namespace {
+
+double coord(Vec2 p, int c) { return c == 0 ? p.x : p.y; }
+
+}  // namespace
+
+std::vector<OrderRow> symmetry_orders(const Model& m) {
+  // Sides: 0 left, 1 right (order Y), 2 below, 3 above (order X).
+  auto on_side = [&](int i, int side) {
+    const Vec2 p = m.start[i];
+    switch (side) {
+      case 0:
+        return p.x <= m.bbox.min.x;
+      case 1:
+        return p.x >= m.bbox.max.x;
+      case 2:
+        return p.y <= m.bbox.min.y;
+      default:
+        return p.y >= m.bbox.max.y;
+    }
+  };
+  std::array<int, 4> count{};
+  for (int i = 0; i < m.n; ++i)
+    for (int side = 0; side < 4; ++side) count[side] += on_side(i, side) ? 1 : 0;
+  std::array<int, 4> sides = {0, 1, 2, 3};
+  std::stable_sort(sides.begin(), sides.end(), [&](int a, int b) { return count[a] > count[b]; });
+  std::vector<char> taken(m.n, 0);
+  std::vector<OrderRow> rows;
+  for (int side : sides) {
+    const int c = side < 2 ? 1 : 0;  // the coordinate that is ordered
+    std::vector<int> cls;
+    for (int i = 0; i < m.n; ++i)
+      if (!taken[i] && on_side(i, side)) {
+        cls.push_back(i);
+        taken[i] = 1;
+      }
+    std::stable_sort(cls.begin(), cls.end(),
+                     [&](int a, int b) { return coord(m.start[a], c) < coord(m.start[b], c); });
+    for (size_t t = 1; t < cls.size(); ++t) rows.push_back({cls[t - 1], cls[t], c});
+  }
+  return rows;
+}
+
+void canonical_order(const Model& m, std::vector<Vec2>* q) {
+  // The rows of one class are a chain lo -> hi -> ... in one coordinate: collect each chain,
+  // sort its targets by that coordinate and hand them out along the chain.
+  const std::vector<OrderRow>& rows = m.order_rows;
+  for (size_t t = 0; t < rows.size();) {
+    std::vector<int> chain = {rows[t].lo};
+    const int c = rows[t].c;
+    while (t < rows.size() && rows[t].lo == chain.back() && rows[t].c == c) {
+      chain.push_back(rows[t].hi);
+      ++t;
+    }
+    std::vector<Vec2> pts;
+    for (int i : chain) pts.push_back((*q)[i]);
+    std::stable_sort(pts.begin(), pts.end(),
+                     [&](Vec2 a, Vec2 b) { return coord(a, c) < coord(b, c); });
+    for (size_t k = 0; k < chain.size(); ++k) (*q)[chain[k]] = pts[k];
+  }
+}
+
+}  // namespace formbench::milp::detail
