@@ -43,7 +43,6 @@ class BranchAndBound {
   BranchAndBound(const Instance& inst, const Settings& s, const Clock& clock)
       : st_(inst, s, clock) {
     st_.model = make_model(inst, static_cast<int>(s.spacing_facets));
-    if (s.symmetry != 0) st_.model.order_rows = symmetry_orders(st_.model);
   }
   FormationResult run();
 
@@ -148,7 +147,17 @@ FormationResult BranchAndBound::run() {
   {
     LpResult lp;
     int rows = 0;
-    const LpStatus status = solve_root_with_cuts(st_, &lp, &rows);
+    LpStatus status = solve_root_with_cuts(st_, &lp, &rows);
+    if (status == LpStatus::kOptimal && st_.s.symmetry != 0) {
+      // Symmetry-breaking rows, their classes chosen from the root point; the root again with
+      // them (they go before the hull cuts, so from scratch).
+      const std::vector<Vec2> q = targets_of(st_.model, lp.x);
+      st_.model.order_rows = symmetry_orders(st_.model, &q);
+      if (!st_.model.order_rows.empty()) {
+        debug_start(st_);  // the debug solution in the classes' order
+        status = solve_root_with_cuts(st_, &lp, &rows);
+      }
+    }
     if (status == LpStatus::kOptimal) {
       root_basis_ = lp.basis;
       root_rows_ = rows;

@@ -6,9 +6,10 @@
 // of targets is the same), and the y costs sum |Y_pi(i) - y_i| are least for the sorted matching
 // (a 1-D L1 assignment). So some optimal formation has, within that class, Y ordered as the
 // starts' y are: Y_i <= Y_j whenever (y_i, i) < (y_j, j). The same holds right of the box (order
-// Y by y), below and above it (order X by x). Each robot is put in one class (corners qualify
-// for two: the larger class takes them), so the permutations do not interact and all the
-// orders hold at once in some optimal formation.
+// Y by y), below and above it (order X by x). Each robot is put in one class (a corner robot
+// qualifies for two: it goes where more robots of the class have their root target closer than
+// the spacing to its own, ties to the larger class), so the permutations do not interact and
+// all the orders hold at once in some optimal formation.
 //
 // The order rows are rows of every node LP (Model::order_rows): the search then covers only the
 // ordered formations. Its bound is still a bound on the optimum (the minimum over the ordered
@@ -23,8 +24,9 @@
 
 namespace formbench::milp::detail {
 
-// The order rows of model m (consecutive robots of each class, the class's coordinate).
-std::vector<OrderRow> symmetry_orders(const Model& m);
+// The order rows of model m (consecutive robots of each class, the class's coordinate); root:
+// the root LP's targets, to choose the class of corner robots (null: the larger class).
+std::vector<OrderRow> symmetry_orders(const Model& m, const std::vector<Vec2>* root = nullptr);
 
 // Permutes targets q within every class of m.order_rows so that they satisfy the order rows;
 // by the argument above the cost sum_i |p_i - q_i|_1 does not rise. (For the debug solution and
