@@ -153,6 +153,8 @@ FormationResult BranchAndBound::run() {
       // them (they go before the hull cuts, so from scratch).
       const std::vector<Vec2> q = targets_of(st_.model, lp.x);
       st_.model.order_rows = symmetry_orders(st_.model, &q);
+      if (std::getenv("FORMBENCH_MILP_TRACE"))
+        std::fprintf(stderr, "symmetry: %zu order rows\n", st_.model.order_rows.size());
       if (!st_.model.order_rows.empty()) {
         debug_start(st_);  // the debug solution in the classes' order
         status = solve_root_with_cuts(st_, &lp, &rows);
