@@ -8,6 +8,7 @@ add_library(formbench_milp
   src/dual_simplex.cc
   src/formation.cc
   src/search.cc
+  src/cluster_cuts.cc
   src/symmetry.cc
   src/node_lp.cc
   src/branching.cc

@@ -41,6 +41,21 @@ FormationResult finish_result(SearchState& st, SolveStatus stop, double bound) {
     ex = certify_incumbent(st.model, st.inst, inc.path, inc.basis, inc.rows, inc.x,
                            s.feasibility_tolerance, s.lp);
     if (ex.lp_iterations > 0) st.lp_iterations += ex.lp_iterations;
+    if (!ex.feasible && !st.model.cluster_cuts.empty()) {
+      // Tight cluster cuts (not constraints of the formation) can leave the exact basis a
+      // rounding outside a box; redo it without them (their rows are the last model rows, so
+      // the basis loses their logicals; a tight one among them makes it a cold solve).
+      Model plain = st.model;
+      plain.cluster_cuts.clear();
+      const int cols = 4 * st.model.n;
+      const int first = static_cast<int>(build_lp<double>(plain, {}).rows.size());
+      const int cut_rows = static_cast<int>(st.model.cluster_cuts.size());
+      Basis b(inc.basis.begin(), inc.basis.begin() + cols + first);
+      b.insert(b.end(), inc.basis.begin() + cols + first + cut_rows, inc.basis.end());
+      ex = certify_incumbent(plain, st.inst, inc.path, b, inc.rows - cut_rows, inc.x,
+                             s.feasibility_tolerance, s.lp);
+      if (ex.lp_iterations > 0) st.lp_iterations += ex.lp_iterations;
+    }
   }
   if (ex.feasible) {
     res.targets = ex.targets;

@@ -104,12 +104,12 @@ bool exact_footprint_contains(const Footprint& f, const mpq_class& x, const mpq_
 
 namespace {
 
-// Row part of the Neumaier-Shcherbina bound over any scalar: d = c - A^T y (c = 1) and
+// Row part of the Neumaier-Shcherbina bound over any scalar: d = c - A^T y and
 // offset + sum_r y_r * (the row side y_r's sign allows), y clamped to that sign. False when a
 // dual is not finite.
 template <class T>
 bool ns_rows(const LpData<T>& lp, const Eigen::VectorXd& row_dual, std::vector<T>* d, T* total) {
-  d->assign(lp.cols, T(1));
+  *d = lp.col_cost;
   *total = lp.offset;
   for (size_t r = 0; r < lp.rows.size(); ++r) {
     double y = row_dual[static_cast<Eigen::Index>(r)];
@@ -363,7 +363,18 @@ ExactSolution certify_incumbent(const Model& m, const Instance& inst,
   // tightened constraint by violating it within tolerance.
   LpSettings tight = lps;
   tight.primal_feasibility_tolerance = 1e-13;
-  for (double margin : {0.0, 1e-11}) {
+  // The third try drops the column bounds (restrictions of the search, e.g. the optimal-face
+  // search's fixings, not constraints of the formation): with a cut row tight they can leave the
+  // margin no room. The basis stays optimal when bounds of nonbasic columns are dropped.
+  std::vector<Decision> no_bounds;
+  for (const Decision& d : dec)
+    if (d.kind != Decision::kColumnBound) no_bounds.push_back(d);
+  for (int attempt = 0; attempt < 3; ++attempt) {
+    const double margin = attempt == 0 ? 0.0 : 1e-11;
+    if (attempt == 2) {
+      if (no_bounds.size() == dec.size()) break;
+      dec = no_bounds;
+    }
     const LpData<double> dd = build_lp<double>(m, dec, margin);
     if (dd.empty) continue;
     const int nr = static_cast<int>(dd.rows.size());

@@ -50,6 +50,9 @@ const std::vector<OptionInfo>& settings_table() {
        "1: order the targets of robots starting on one side outside F's box by their starts, 0: "
        "off",
        0.0, 1.0, 1.0, &Settings::symmetry},
+      {"cluster-cut-nodes",
+       "LPs of each root cluster's search for its Lagrangian cut (0: no cluster cuts), an integer",
+       0.0, 1e7, 2000.0, &Settings::cluster_cut_nodes},
       {"feasibility-tolerance", "violation (metres) below which an LP point is accepted", 1e-12,
        1e-4, 1e-9, &Settings::feasibility_tolerance},
   };
@@ -67,6 +70,8 @@ void validate_settings(const Settings& s) {
           "option --strong-branching must be an integer");
   require(s.face_search_nodes == std::floor(s.face_search_nodes),
           "option --face-search-nodes must be an integer");
+  require(s.cluster_cut_nodes == std::floor(s.cluster_cut_nodes),
+          "option --cluster-cut-nodes must be an integer");
   require(s.reduced_cost_tightening == std::floor(s.reduced_cost_tightening) &&
               s.hull_cuts == std::floor(s.hull_cuts) &&
               s.packing_bound == std::floor(s.packing_bound) &&

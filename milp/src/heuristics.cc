@@ -11,7 +11,7 @@ namespace formbench::milp::detail {
 std::vector<double> reduced_costs(const Model& m, const std::vector<Decision>& dec,
                                   const Eigen::VectorXd& dual) {
   const LpData<double> lp = build_lp<double>(m, dec);
-  std::vector<double> d(lp.cols, 1.0);
+  std::vector<double> d = lp.col_cost;
   for (size_t r = 0; r < lp.rows.size() && static_cast<Eigen::Index>(r) < dual.size(); ++r)
     for (const auto& [c, v] : lp.rows[r]) d[c] -= dual[static_cast<Eigen::Index>(r)] * v;
   return d;
@@ -56,8 +56,12 @@ class FaceSearch {
     }
     std::vector<Decision> children = children_of(st_.model, b);
     std::vector<double> viol(children.size());
-    for (size_t c = 0; c < children.size(); ++c)
+    for (size_t c = 0; c < children.size(); ++c) {
       viol[c] = child_violation(st_.model, children[c], q);
+      // The guide's disjuncts first (by its violation, then the point's).
+      if (!st_.guide.empty())
+        viol[c] += 1e3 * std::max(0.0, child_violation(st_.model, children[c], st_.guide));
+    }
     std::vector<size_t> order(children.size());
     std::iota(order.begin(), order.end(), 0);
     std::stable_sort(order.begin(), order.end(),

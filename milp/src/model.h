@@ -25,6 +25,13 @@ struct OrderRow {
   int lo, hi, c;
 };
 
+// A cluster cut (cluster_cuts.h): sum over robots of (|p_i - q_i|_1 - lambda . q_i) >= rhs.
+struct ClusterCut {
+  std::vector<int> robots;
+  Vec2 lambda;
+  double rhs;
+};
+
 struct Model {
   int n = 0;
   double spacing = 0;
@@ -52,6 +59,12 @@ struct Model {
   // Symmetry-breaking orders (symmetry.h), rows of every node LP right after the centroid rows
   // (before the hull cuts); empty unless the search sets them (Settings::symmetry).
   std::vector<OrderRow> order_rows;
+  // Cluster cuts (cluster_cuts.h), rows of every node LP after the hull cuts.
+  std::vector<ClusterCut> cluster_cuts;
+  // A cluster's subproblem (cluster_cuts.h) has no centroid rows and the objective
+  // sum_i |p_i - q_i|_1 - lambda . q_i; the formation's model has centroid rows and lambda 0.
+  bool centroid_rows = true;
+  Vec2 lambda{0, 0};
 };
 
 // Unit normals of a regular K-gon (K >= 3): angle 2 pi k / K, components within 1e-15 of 0 or
@@ -100,8 +113,9 @@ struct LpData {
   std::vector<std::vector<std::pair<int, T>>> rows;  // sparse rows
   std::vector<T> row_lo, row_hi;
   std::vector<bool> row_lo_inf, row_hi_inf;
-  T offset = 0;        // objective constant sum |p - m|
-  bool empty = false;  // some X interval is empty: the node is infeasible by its bounds
+  std::vector<T> col_cost;  // objective coefficient of every column (1 unless Model::lambda)
+  T offset = 0;             // objective constant sum |p - m| (- lambda . m)
+  bool empty = false;       // some X interval is empty: the node is infeasible by its bounds
 };
 
 // Edge e of a convex counter-clockwise ring as the row  nx X + ny Y >= h  of robot i.
@@ -159,6 +173,18 @@ LpData<T> build_lp(const Model& m, const std::vector<Decision>& decisions, T mar
   }
   lp.col_lo.resize(lp.cols);
   lp.col_hi.resize(lp.cols);
+  lp.col_cost.assign(lp.cols, T(1));
+  const bool linear_term = m.lambda.x != 0 || m.lambda.y != 0;
+  if (linear_term)
+    for (int i = 0; i < m.n; ++i)
+      for (int c = 0; c < 2; ++c) {
+        // |p - q| - lambda q with q = m + a - b: a costs 1 - lambda, b 1 + lambda, both rounded
+        // to double first so that every scalar type has the same LP (cluster_cuts.h).
+        const double l = c == 0 ? m.lambda.x : m.lambda.y;
+        lp.col_cost[col_a(i, c)] = T(1.0 - l);
+        lp.col_cost[col_b(i, c)] = T(1.0 + l);
+        lp.offset -= T(l) * T(c == 0 ? m.anchor[i].x : m.anchor[i].y);
+      }
   bool column_bounds = false;
   for (int i = 0; i < m.n; ++i) {
     const double pc[2] = {m.start[i].x, m.start[i].y};
@@ -202,7 +228,7 @@ LpData<T> build_lp(const Model& m, const std::vector<Decision>& decisions, T mar
         lp.col_lo[c] = lp.col_hi[c];
       }
   // Centroid rows: sum_i (a - b) = N c - sum_i m.
-  for (int c = 0; c < 2; ++c) {
+  for (int c = 0; c < (m.centroid_rows ? 2 : 0); ++c) {
     std::vector<std::pair<int, T>> row;
     T rhs = T(m.n) * T(c == 0 ? m.com.x : m.com.y);
     for (int i = 0; i < m.n; ++i) {
@@ -231,6 +257,31 @@ LpData<T> build_lp(const Model& m, const std::vector<Decision>& decisions, T mar
     lp.row_hi_inf.push_back(true);
   }
   for (const auto& [i, e] : m.hull_cuts) add_edge_row(m.hull, e, i, m, T(0), &lp);
+  for (const ClusterCut& cut : m.cluster_cuts) {
+    // sum_i (1 - l) a + (1 + l) b >= rhs - sum_i (|p - m| - l m), per coordinate, with the
+    // coefficients of the cluster's objective (1 -+ l rounded to double, as there).
+    std::vector<std::pair<int, T>> row;
+    T rhs(cut.rhs);
+    for (int i : cut.robots)
+      for (int c = 0; c < 2; ++c) {
+        const double ld = c == 0 ? cut.lambda.x : cut.lambda.y;
+        const T l(ld);
+        row.push_back({col_a(i, c), T(1.0 - ld)});
+        row.push_back({col_b(i, c), T(1.0 + ld)});
+        const T pc(c == 0 ? m.start[i].x : m.start[i].y),
+            mc(c == 0 ? m.anchor[i].x : m.anchor[i].y);
+        const T dev = pc - mc;
+        rhs -= (dev < 0 ? T(-dev) : dev) - l * mc;
+      }
+    // The exact re-solve (margin > 0) drops the cut by far more than the margin: it is no
+    // constraint of the formation, and tight it would leave no room for the margin.
+    if (margin > T(0)) rhs -= T(1e-7);
+    lp.rows.push_back(std::move(row));
+    lp.row_lo.push_back(rhs);
+    lp.row_hi.push_back(T(0));
+    lp.row_lo_inf.push_back(false);
+    lp.row_hi_inf.push_back(true);
+  }
   for (const Decision& d : decisions) {
     if (d.kind == Decision::kColumnBound) continue;
     if (d.kind == Decision::kRegion) {

@@ -24,7 +24,7 @@ LpProblem to_problem(const LpData<double>& d) {
       a.index[fill[c]] = r;
       a.value[fill[c]++] = v;
     }
-  p.cost = Eigen::VectorXd::Ones(d.cols);
+  p.cost = Eigen::Map<const Eigen::VectorXd>(d.col_cost.data(), d.cols);
   p.col_lower = Eigen::Map<const Eigen::VectorXd>(d.col_lo.data(), d.cols);
   p.col_upper = Eigen::Map<const Eigen::VectorXd>(d.col_hi.data(), d.cols);
   p.row_lower.resize(rows);

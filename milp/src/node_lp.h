@@ -9,7 +9,7 @@
 
 namespace formbench::milp::detail {
 
-// The LpData as the dual simplex's problem, A stored by columns (cost 1 on every column).
+// The LpData as the dual simplex's problem, A stored by columns (costs LpData::col_cost).
 // A row may name a column twice: the entries then appear twice and add up.
 LpProblem to_problem(const LpData<double>& d);
 

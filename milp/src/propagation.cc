@@ -77,7 +77,7 @@ std::vector<Decision> reduced_cost_tightening(SearchState& st, const std::vector
   // taken at the new bound instead of its old one.
   using Q = mpq_class;
   const LpData<Q> lq = build_lp<Q>(st.model, dec);
-  std::vector<Q> dq(lq.cols, Q(1));
+  std::vector<Q> dq = lq.col_cost;
   Q total = lq.offset;
   for (size_t r = 0; r < lq.rows.size(); ++r) {
     double y = node.dual[static_cast<Eigen::Index>(r)];

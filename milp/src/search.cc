@@ -7,6 +7,7 @@
 
 #include "branching.h"
 #include "certification.h"
+#include "cluster_cuts.h"
 #include "cuts.h"
 #include "debug_solution.h"
 #include "heuristics.h"
@@ -159,6 +160,15 @@ FormationResult BranchAndBound::run() {
         debug_start(st_);  // the debug solution in the classes' order
         status = solve_root_with_cuts(st_, &lp, &rows);
       }
+    }
+    if (status == LpStatus::kOptimal && st_.s.cluster_cut_nodes > 0) {
+      ClusterCutStats c;
+      const double before = lp.objective;
+      status = add_cluster_cuts(st_, &lp, &rows, static_cast<long>(st_.s.cluster_cut_nodes), &c);
+      if (std::getenv("FORMBENCH_MILP_TRACE"))
+        std::fprintf(stderr,
+                     "cluster cuts: %d in %d rounds, %ld LPs, root %.12g -> %.12g, %.3f s\n",
+                     c.cuts, c.rounds, c.lps, before, lp.objective, st_.clock.elapsed());
     }
     if (status == LpStatus::kOptimal) {
       root_basis_ = lp.basis;

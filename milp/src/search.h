@@ -79,6 +79,9 @@ struct SearchState {
   // The debug solution with its targets permuted to satisfy the model's order rows (symmetry.h),
   // which some optimum of the same or lower cost does.
   std::vector<Vec2> debug_point;
+  // Where the root's clusters place their robots best (cluster_cuts.h; empty without cuts): the
+  // optimal-face search tries first the disjuncts this point satisfies.
+  std::vector<Vec2> guide;
 
   double prune_tolerance() const {
     return std::max(s.absolute_gap, s.relative_gap * std::fabs(incumbent.value));

@@ -16,6 +16,7 @@
 #include "formbench/lib/scene.h"
 #include "formbench/milp/formation.h"
 #include "formbench/milp/instances.h"
+#include "milp/src/cluster_cuts.h"
 #include "milp/src/lattice.h"
 #include "milp/src/model.h"
 #include "milp/src/symmetry.h"
@@ -410,6 +411,116 @@ TEST(SearchParts, SymmetryKeepsTheCertifiedOptimum) {
     EXPECT_NEAR(d.objective, b.objective, 1e-7);
   }
   EXPECT_GE(reordered, 1);  // the debug check saw a permuted optimum at least once
+}
+
+// The least of |p - q|_1 - lambda . q over F, by enumeration: on F cut into the four quadrants
+// around p the function is linear, so its least value is at a vertex of F, where an edge of F
+// crosses x = p.x or y = p.y, or at p.
+double single_robot_oracle(const Footprint& f, Vec2 p, Vec2 lambda) {
+  auto value = [&](Vec2 q) {
+    return std::fabs(p.x - q.x) + std::fabs(p.y - q.y) - lambda.x * q.x - lambda.y * q.y;
+  };
+  double best = f.contains(p) ? value(p) : HUGE_VAL;
+  std::vector<Ring> rings = f.holes();
+  rings.push_back(f.outer());
+  for (const Ring& r : rings)
+    for (size_t e = 0; e < r.size(); ++e) {
+      const Vec2 a = r[e], b = r[(e + 1) % r.size()];
+      best = std::min(best, value(a));
+      if ((a.x - p.x) * (b.x - p.x) < 0) {
+        const double t = (p.x - a.x) / (b.x - a.x);
+        best = std::min(best, value({p.x, a.y + t * (b.y - a.y)}));
+      }
+      if ((a.y - p.y) * (b.y - p.y) < 0) {
+        const double t = (p.y - a.y) / (b.y - a.y);
+        best = std::min(best, value({a.x + t * (b.x - a.x), p.y}));
+      }
+    }
+  return best;
+}
+
+// A cluster's bound (cluster_cuts.h) is a valid bound and has teeth: for one robot it equals
+// the enumeration above (E1-E5 footprints, with cavities in E5, random lambda); for 2-4 robots
+// whose optimal targets are close it never exceeds what the certified optimum's targets give
+// (so the row never cuts off that formation), and on some of them it is above the sum of the
+// robots' single bounds (the spacing's cost, which the LP relaxation misses).
+TEST(SearchParts, ClusterBoundIsValidAndTight) {
+  Rng rng(11);
+  int singles = 0, groups = 0, stronger = 0;
+  const auto never = [] { return false; };
+  for (int e = 1; e <= 5; ++e)
+    for (std::uint64_t seed = 1; seed <= 2; ++seed) {
+      const Instance inst = e_scene(static_cast<Env>(e), 8, seed);
+      const detail::Model m = detail::make_model(inst);
+      Settings plain = default_settings();
+      plain.cluster_cut_nodes = 0;
+      plain.symmetry = 0;
+      const FormationResult opt = closest_balanced_formation(inst, plain);
+      expect_certified(inst, opt);
+      for (int t = 0; t < 6; ++t) {
+        const Vec2 lambda{rng.uniform(-0.9, 0.9), rng.uniform(-0.9, 0.9)};
+        long lps = 0;
+        for (int i = 0; i < m.n; ++i) {
+          const double z =
+              detail::cluster_bound(m, {i}, lambda, 100000, default_lp_settings(), never, &lps);
+          EXPECT_NEAR(z, single_robot_oracle(inst.footprint, inst.robots[i], lambda), 1e-9);
+          ++singles;
+        }
+        // Groups: a robot and its nearest 1-3 neighbours at the optimum.
+        const int i0 = static_cast<int>(rng.uniform_int(0, m.n - 1));
+        std::vector<int> order(m.n);
+        std::iota(order.begin(), order.end(), 0);
+        auto dist = [&](int a) {
+          return std::fabs(opt.targets[a].x - opt.targets[i0].x) +
+                 std::fabs(opt.targets[a].y - opt.targets[i0].y);
+        };
+        std::sort(order.begin(), order.end(), [&](int a, int b) { return dist(a) < dist(b); });
+        const int k = static_cast<int>(rng.uniform_int(2, 4));
+        std::vector<int> c(order.begin(), order.begin() + k);
+        std::sort(c.begin(), c.end());
+        const double z =
+            detail::cluster_bound(m, c, lambda, 100000, default_lp_settings(), never, &lps);
+        double at_opt = 0, singles_sum = 0;
+        for (int i : c) {
+          const Vec2 q = opt.targets[i], p = inst.robots[i];
+          at_opt += std::fabs(p.x - q.x) + std::fabs(p.y - q.y) - lambda.x * q.x - lambda.y * q.y;
+          singles_sum += single_robot_oracle(inst.footprint, p, lambda);
+        }
+        EXPECT_LE(z, at_opt + 1e-9);
+        EXPECT_GE(z, singles_sum - 1e-9);
+        if (z > singles_sum + 1e-6) ++stronger;
+        ++groups;
+      }
+    }
+  EXPECT_EQ(singles, 5 * 2 * 6 * 8);
+  EXPECT_EQ(groups, 60);
+  EXPECT_GE(stronger, 5);
+}
+
+// Cluster cuts change the proof, never the answer: with and without them (and with symmetry
+// off too) E1-E5 scenes at N = 9 have the same certified optimum, and debug-solution mode,
+// given the optimum, sees no node that contains it cut off.
+TEST(SearchParts, ClusterCutsKeepTheCertifiedOptimum) {
+  for (int e = 1; e <= 5; ++e)
+    for (std::uint64_t seed = 3; seed <= 4; ++seed) {
+      const Instance inst = e_scene(static_cast<Env>(e), 9, seed);
+      SCOPED_TRACE("E" + std::to_string(e) + " seed " + std::to_string(seed));
+      Settings on = default_settings(), off = on, bare = on;
+      off.cluster_cut_nodes = 0;
+      bare.cluster_cut_nodes = 0;
+      bare.symmetry = 0;
+      const FormationResult a = closest_balanced_formation(inst, on);
+      const FormationResult b = closest_balanced_formation(inst, off);
+      const FormationResult c = closest_balanced_formation(inst, bare);
+      expect_certified(inst, a);
+      expect_certified(inst, b);
+      expect_certified(inst, c);
+      EXPECT_NEAR(a.objective, b.objective, 1e-7);
+      EXPECT_NEAR(a.objective, c.objective, 1e-7);
+      on.debug_solution = c.targets;
+      const FormationResult d = closest_balanced_formation(inst, on);
+      EXPECT_EQ(d.debug_violations, 0) << d.debug_message;
+    }
 }
 
 }  // namespace

@@ -59,6 +59,9 @@ struct Settings {
   // Symmetry breaking (symmetry.h): robots that start on one side outside F's bounding box are
   // interchangeable up to a 1-D assignment; their targets are ordered as their starts are.
   double symmetry = 1;  // 0 or 1
+  // Cluster cuts at the root (cluster_cuts.h): LPs of each cluster's own search for its
+  // Lagrangian bound; 0 turns them off. An integer.
+  double cluster_cut_nodes = 2000;
   // A constraint counts as satisfied by an LP point when violated by at most this (metres).
   double feasibility_tolerance = 1e-9;
   // Exact certification (rational re-solve of the final leaf, safe bounds of every leaf).

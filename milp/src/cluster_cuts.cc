@@ -1,0 +1,244 @@
+#include "cluster_cuts.h"
+
+#include <algorithm>
+#include <cmath>
+#include <queue>
+
+#include "branching.h"
+#include "exact.h"
+#include "node_lp.h"
+
+namespace formbench::milp::detail {
+
+namespace {
+
+// The model of cluster robots alone: the same footprint, every slanted hull edge a row of
+// every robot, the order rows among them (a class's members in C keep their chain order, the
+// order being transitive), no centroid rows, objective sum |p - q|_1 - lambda . q.
+Model cluster_model(const Model& m, const std::vector<int>& robots, Vec2 lambda) {
+  Model s;
+  s.n = static_cast<int>(robots.size());
+  s.spacing = m.spacing;
+  s.com = m.com;
+  s.bbox = m.bbox;
+  s.regions = m.regions;
+  s.outer_pieces = m.outer_pieces;
+  s.hole_pieces = m.hole_pieces;
+  s.facets = m.facets;
+  s.hull = m.hull;
+  std::vector<int> local(m.n, -1);
+  for (int k = 0; k < s.n; ++k) {
+    local[robots[k]] = k;
+    s.start.push_back(m.start[robots[k]]);
+    s.anchor.push_back(m.anchor[robots[k]]);
+  }
+  const size_t h = s.hull.size();
+  if (h >= 3)
+    for (int k = 0; k < s.n; ++k)
+      for (size_t e = 0; e < h; ++e) {
+        const Vec2 a = s.hull[e], b = s.hull[(e + 1) % h];
+        if (a.x != b.x && a.y != b.y) s.hull_cuts.push_back({k, static_cast<int>(e)});
+      }
+  int prev = -1, prev_c = -1;
+  for (size_t t = 0; t < m.order_rows.size(); ++t) {
+    const OrderRow& o = m.order_rows[t];
+    const bool chain_start =
+        t == 0 || m.order_rows[t - 1].hi != o.lo || m.order_rows[t - 1].c != o.c;
+    if (chain_start) prev = local[o.lo] >= 0 ? local[o.lo] : -1, prev_c = o.c;
+    if (local[o.hi] < 0) continue;
+    if (prev >= 0) s.order_rows.push_back({prev, local[o.hi], prev_c});
+    prev = local[o.hi];
+  }
+  s.centroid_rows = false;
+  s.lambda = lambda;
+  return s;
+}
+
+struct SubNode {
+  std::vector<Decision> dec;
+  Basis basis;
+  int rows = 0;
+  double bound = 0;
+  Eigen::VectorXd dual;
+  Branching b;
+};
+
+}  // namespace
+
+double cluster_bound(const Model& m, const std::vector<int>& robots, Vec2 lambda, long node_limit,
+                     const LpSettings& lps, const std::function<bool()>& out_of_time,
+                     long* lp_count, std::vector<Vec2>* best) {
+  const Model sm = cluster_model(m, robots, lambda);
+  const double tol = 1e-9;
+  double lower = HUGE_VAL, upper = HUGE_VAL;
+  bool failed = false;
+  long iterations = 0;
+  std::vector<SubNode> nodes;
+  using Entry = std::pair<double, size_t>;
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> queue;
+  // A closed leaf's safe bound; an LP proven infeasible closes at +infinity, an unproven one
+  // gets the bound of the zero dual (every column is boxed).
+  auto closed = [&](const std::vector<Decision>& dec, const LpResult& r, LpStatus status,
+                    int rows) {
+    double b;
+    if (status == LpStatus::kInfeasible) {
+      b = safe_infeasibility(sm, dec, r.row_dual);
+      if (b != HUGE_VAL) b = safe_bound(sm, dec, Eigen::VectorXd::Zero(rows));
+    } else {
+      b = safe_bound(sm, dec, r.row_dual);
+    }
+    lower = std::min(lower, b);
+  };
+  auto admit = [&](std::vector<Decision> dec, LpResult& r, LpStatus status, int rows) {
+    ++*lp_count;
+    if (status == LpStatus::kInfeasible) return closed(dec, r, status, rows);
+    if (status != LpStatus::kOptimal) {
+      failed = true;
+      return;
+    }
+    if (r.objective >= upper - tol) return closed(dec, r, status, rows);
+    const Branching b = find_violation(sm, dec, targets_of(sm, r.x), tol);
+    if (b.i < 0) {
+      upper = r.objective;
+      if (best) *best = targets_of(sm, r.x);
+      return closed(dec, r, status, rows);
+    }
+    nodes.push_back(
+        {std::move(dec), std::move(r.basis), rows, r.objective, std::move(r.row_dual), b});
+    queue.push({nodes.back().bound, nodes.size() - 1});
+  };
+  {
+    LpResult r;
+    int rows = 0;
+    const LpStatus status = solve_node_lp(sm, {}, nullptr, 0, lps, &r, &rows, &iterations);
+    admit({}, r, status, rows);
+  }
+  long used = 1;
+  while (!queue.empty() && !failed && used < node_limit && !out_of_time()) {
+    const size_t id = queue.top().second;
+    const std::vector<Decision> children = children_of(sm, nodes[id].b);
+    // A node is expanded whole or not at all (then its own bound counts, below).
+    if (used + static_cast<long>(children.size()) > node_limit) break;
+    queue.pop();
+    SubNode node = std::move(nodes[id]);
+    if (node.bound >= upper - tol) {
+      lower = std::min(lower, safe_bound(sm, node.dec, node.dual));
+      continue;
+    }
+    for (const Decision& c : children) {
+      std::vector<Decision> cdec = node.dec;
+      cdec.push_back(c);
+      LpResult r;
+      int rows = 0;
+      const LpStatus status =
+          solve_node_lp(sm, cdec, &node.basis, node.rows, lps, &r, &rows, &iterations);
+      ++used;
+      admit(std::move(cdec), r, status, rows);
+    }
+  }
+  if (failed) return -HUGE_VAL;
+  while (!queue.empty()) {  // node limit: the open nodes' own bounds
+    const SubNode& node = nodes[queue.top().second];
+    queue.pop();
+    lower = std::min(lower, safe_bound(sm, node.dec, node.dual));
+  }
+  return lower;
+}
+
+namespace {
+
+// The clusters of the LP point q: connected groups of the pairs closer than the spacing, at
+// most max_size robots each (breadth first from the robot with the most conflicts), and
+// robots outside F alone.
+std::vector<std::vector<int>> clusters(const Model& m, const std::vector<Vec2>& q, double tol,
+                                       size_t max_size) {
+  std::vector<std::vector<int>> adj(m.n);
+  for (const PairViolation& p : violated_pairs(m, {}, q, tol)) {
+    adj[p.i].push_back(p.j);
+    adj[p.j].push_back(p.i);
+  }
+  std::vector<char> seen(m.n, 0);
+  std::vector<std::vector<int>> out;
+  std::vector<int> order(m.n);
+  for (int i = 0; i < m.n; ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(),
+                   [&](int a, int b) { return adj[a].size() > adj[b].size(); });
+  for (int i : order) {
+    if (seen[i]) continue;
+    if (adj[i].empty()) {
+      double outside = HUGE_VAL;
+      for (const Region& r : m.regions) outside = std::min(outside, region_violation(r, q[i]));
+      if (outside > tol) out.push_back({i});
+      seen[i] = 1;
+      continue;
+    }
+    std::vector<int> comp = {i};
+    seen[i] = 1;
+    for (size_t h = 0; h < comp.size() && comp.size() < max_size; ++h)
+      for (int j : adj[comp[h]])
+        if (!seen[j] && comp.size() < max_size) {
+          seen[j] = 1;
+          comp.push_back(j);
+        }
+    std::sort(comp.begin(), comp.end());
+    out.push_back(std::move(comp));
+  }
+  return out;
+}
+
+// The left side of cluster C's row at the LP point x: sum |p - q|_1 - lambda . q.
+double cluster_value(const Model& m, const std::vector<int>& robots, Vec2 lambda,
+                     const std::vector<Vec2>& q) {
+  double v = 0;
+  for (int i : robots)
+    v += std::fabs(m.start[i].x - q[i].x) + std::fabs(m.start[i].y - q[i].y) - lambda.x * q[i].x -
+         lambda.y * q[i].y;
+  return v;
+}
+
+}  // namespace
+
+LpStatus add_cluster_cuts(SearchState& st, LpResult* lp, int* rows, long node_limit,
+                          ClusterCutStats* stats) {
+  Model& m = st.model;
+  LpStatus status = LpStatus::kOptimal;
+  if (node_limit <= 0 || !m.centroid_rows || m.n < 2) return status;
+  std::vector<Vec2> placed(m.n);
+  std::vector<char> has(m.n, 0);
+  for (int round = 0; round < 5 && !st.out_of_time(); ++round) {
+    if (lp->row_dual.size() < 2) break;
+    const Vec2 lambda{lp->row_dual[0], lp->row_dual[1]};  // the centroid rows come first
+    const std::vector<Vec2> q = targets_of(m, lp->x);
+    int added = 0;
+    for (const std::vector<int>& c : clusters(m, q, st.s.feasibility_tolerance, 8)) {
+      std::vector<Vec2> best;
+      if (st.out_of_time()) break;
+      const double z = cluster_bound(
+          m, c, lambda, node_limit, st.s.lp, [&st] { return st.out_of_time(); }, &stats->lps,
+          &best);
+      for (size_t k = 0; k < best.size(); ++k) {
+        placed[c[k]] = best[k];
+        has[c[k]] = 1;
+      }
+      if (z > cluster_value(m, c, lambda, q) + 1e-7 * (1 + std::fabs(z))) {
+        m.cluster_cuts.push_back({c, lambda, z});
+        ++added;
+      }
+    }
+    ++stats->rounds;
+    stats->cuts += added;
+    if (added == 0) break;
+    const Basis parent = lp->basis;
+    const int parent_rows = *rows;
+    status = solve_node_lp(m, {}, &parent, parent_rows, st.s.lp, lp, rows, &st.lp_iterations);
+    if (status != LpStatus::kOptimal) break;
+  }
+  if (status == LpStatus::kOptimal && stats->cuts > 0) {
+    st.guide = targets_of(m, lp->x);
+    for (int i = 0; i < m.n; ++i)
+      if (has[i]) st.guide[i] = placed[i];
+  }
+  return status;
+}
+
+}  // namespace formbench::milp::detail
