@@ -186,13 +186,18 @@ std::vector<std::vector<int>> clusters(const Model& m, const std::vector<Vec2>& 
   return out;
 }
 
-// The left side of cluster C's row at the LP point x: sum |p - q|_1 - lambda . q.
+// The left side of cluster C's row at the LP point x, from the columns (a + b may exceed
+// |X - m| once a cut is in: the LP can meet a cut by paying for it without moving anything).
 double cluster_value(const Model& m, const std::vector<int>& robots, Vec2 lambda,
-                     const std::vector<Vec2>& q) {
+                     const Eigen::VectorXd& x) {
   double v = 0;
   for (int i : robots)
-    v += std::fabs(m.start[i].x - q[i].x) + std::fabs(m.start[i].y - q[i].y) - lambda.x * q[i].x -
-         lambda.y * q[i].y;
+    for (int c = 0; c < 2; ++c) {
+      const double l = c == 0 ? lambda.x : lambda.y;
+      const double p = c == 0 ? m.start[i].x : m.start[i].y;
+      const double a = c == 0 ? m.anchor[i].x : m.anchor[i].y;
+      v += (1.0 - l) * x[col_a(i, c)] + (1.0 + l) * x[col_b(i, c)] + std::fabs(p - a) - l * a;
+    }
   return v;
 }
 
@@ -205,7 +210,7 @@ LpStatus add_cluster_cuts(SearchState& st, LpResult* lp, int* rows, long node_li
   if (node_limit <= 0 || !m.centroid_rows || m.n < 2) return status;
   std::vector<Vec2> placed(m.n);
   std::vector<char> has(m.n, 0);
-  for (int round = 0; round < 5 && !st.out_of_time(); ++round) {
+  for (int round = 0; round < 10 && !st.out_of_time(); ++round) {
     if (lp->row_dual.size() < 2) break;
     const Vec2 lambda{lp->row_dual[0], lp->row_dual[1]};  // the centroid rows come first
     const std::vector<Vec2> q = targets_of(m, lp->x);
@@ -220,7 +225,7 @@ LpStatus add_cluster_cuts(SearchState& st, LpResult* lp, int* rows, long node_li
         placed[c[k]] = best[k];
         has[c[k]] = 1;
       }
-      if (z > cluster_value(m, c, lambda, q) + 1e-7 * (1 + std::fabs(z))) {
+      if (z > cluster_value(m, c, lambda, lp->x) + 1e-7 * (1 + std::fabs(z))) {
         m.cluster_cuts.push_back({c, lambda, z});
         ++added;
       }

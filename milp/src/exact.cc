@@ -369,9 +369,12 @@ ExactSolution certify_incumbent(const Model& m, const Instance& inst,
   std::vector<Decision> no_bounds;
   for (const Decision& d : dec)
     if (d.kind != Decision::kColumnBound) no_bounds.push_back(d);
-  for (int attempt = 0; attempt < 3; ++attempt) {
-    const double margin = attempt == 0 ? 0.0 : 1e-11;
-    if (attempt == 2) {
+  // The second try asks the LP for no primal infeasibility at all: a basic variable a rounding
+  // outside its bound (accepted at 1e-13) then leaves the basis, so the exact point is on it.
+  for (int attempt = 0; attempt < 4; ++attempt) {
+    const double margin = attempt <= 1 ? 0.0 : 1e-11;
+    tight.primal_feasibility_tolerance = attempt == 1 ? 0.0 : 1e-13;
+    if (attempt == 3) {
       if (no_bounds.size() == dec.size()) break;
       dec = no_bounds;
     }
