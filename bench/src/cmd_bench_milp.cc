@@ -84,6 +84,7 @@ struct Outcome {
   double time_s = NAN;
   long nodes = -1;     // formbench only
   int certified = -1;  // formbench only
+  double bound = NAN;  // formbench only: the proven lower bound (open nodes' at a limit)
   std::string message;
   bool proven() const { return status == "optimal" || status == "infeasible"; }
 };
@@ -102,6 +103,7 @@ Outcome solve_formbench(const Instance& inst, const milp::Settings& settings) {
   if (std::isfinite(r.objective)) o.objective = r.objective;
   o.nodes = r.nodes;
   o.certified = r.certified;
+  if (std::isfinite(r.bound)) o.bound = r.bound;
   return o;
 }
 
@@ -374,7 +376,8 @@ void csv_row(std::ostream& csv, const std::string& cls, int n, std::uint64_t see
       << (std::isnan(o.objective) ? std::string() : fmt::format("{}", o.objective)) << ","
       << (std::isnan(o.time_s) ? std::string() : fmt::format("{:.6f}", o.time_s)) << ","
       << (o.nodes < 0 ? std::string() : std::to_string(o.nodes)) << ","
-      << (o.certified < 0 ? std::string() : std::to_string(o.certified)) << "\n";
+      << (o.certified < 0 ? std::string() : std::to_string(o.certified)) << ","
+      << (std::isnan(o.bound) ? std::string() : fmt::format("{}", o.bound)) << "\n";
   csv.flush();
 }
 
@@ -446,7 +449,7 @@ int run_bench_milp(const BenchOptions& o) {
   nlohmann::json rows = nlohmann::json::array();
   int flagged = 0;
   auto run_all = [&](std::ostream* csv) {
-    if (csv) *csv << "class,n,seed,env,solver,status,objective,time_s,nodes,certified\n";
+    if (csv) *csv << "class,n,seed,env,solver,status,objective,time_s,nodes,certified,bound\n";
     run_cells(o, classes, ns, solvers, settings, ref_limit, csv, &rows, &flagged);
   };
   if (o.csv.empty())

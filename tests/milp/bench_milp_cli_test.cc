@@ -149,8 +149,20 @@ TEST(BenchMilpCli, ThreeSolversSideBySideWithCsv) {
   }
   const std::string csv = read_text(dir + "/all.csv");
   EXPECT_EQ(lines(csv), 1 + 3 * 2 * 3);
-  EXPECT_EQ(csv.rfind("class,n,seed,env,solver,status,objective,time_s,nodes,certified\n", 0), 0u);
+  EXPECT_EQ(csv.rfind("class,n,seed,env,solver,status,objective,time_s,nodes,certified,bound\n", 0),
+            0u);
   EXPECT_NE(csv.find("E2,3,1,E2,highs,optimal,"), std::string::npos) << csv;
+  {
+    // formbench's rows end with its bound: at most the objective, and equal within the gap.
+    const size_t at = csv.find("E2,3,1,E2,formbench,optimal,");
+    ASSERT_NE(at, std::string::npos) << csv;
+    std::vector<std::string> f;
+    std::stringstream line(csv.substr(at, csv.find('\n', at) - at));
+    for (std::string x; std::getline(line, x, ',');) f.push_back(x);
+    ASSERT_EQ(f.size(), 11u) << line.str();
+    EXPECT_LE(std::stod(f[10]), std::stod(f[6]) + 1e-9);
+    EXPECT_GE(std::stod(f[10]), std::stod(f[6]) - 1e-7);
+  }
   EXPECT_NE(csv.find("scene,3,2,E2,cbc,optimal,"), std::string::npos) << csv;  // seed 2 -> E2
   // The text table: a header, a separator and one row per class and N.
   const auto t = run_formbench("bench-milp --n 3 --instances 1 --shapes star --solvers formbench");
