@@ -368,6 +368,7 @@ struct BenchOptions {
   bool reference_given = false;
   bool skip_cbc = false;
   Format format = Format::kText;
+  milp::Settings settings = milp::default_settings();  // optimal's options but --time-limit
 };
 
 void csv_row(std::ostream& csv, const std::string& cls, int n, std::uint64_t seed,
@@ -436,7 +437,7 @@ int run_bench_milp(const BenchOptions& o) {
   const std::vector<InstanceClass> classes = parse_classes(o.shapes);
   std::vector<std::string> solvers = parse_solvers(o.solvers);
   if (o.skip_cbc) solvers.erase(std::remove(solvers.begin(), solvers.end(), "cbc"), solvers.end());
-  milp::Settings settings = milp::default_settings();
+  milp::Settings settings = o.settings;
   settings.time_limit_s = o.time_limit;
   milp::validate_settings(settings);
   const double ref_limit = o.reference_given ? o.reference_time_limit : o.time_limit;
@@ -491,6 +492,13 @@ void add_bench_milp_command(CLI::App& app, Action* action) {
                   "Per-solve limit of CBC and HiGHS, seconds");
   cmd->add_option("--csv", o->csv, "Write every solve to this CSV file");
   cmd->add_flag("--skip-cbc", o->skip_cbc, "Drop cbc from --solvers");
+  // formbench's own settings, as optimal has them (--time-limit is the one above), so that a
+  // part of the search can be switched off for a whole benchmark (e.g. --symmetry 0).
+  for (const milp::OptionInfo& info : milp::settings_table())
+    if (std::string(info.name) != "time-limit")
+      cmd->add_option(std::string("--") + info.name, o->settings.*(info.member),
+                      std::string("formbench: ") + info.description)
+          ->capture_default_str();
   add_format_option(cmd, &o->format);
   on_run(cmd, action, [o, cmd]() {
     o->reference_given = cmd->count("--reference-time-limit") > 0;

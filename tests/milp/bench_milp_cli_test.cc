@@ -164,6 +164,17 @@ TEST(BenchMilpCli, ThreeSolversSideBySideWithCsv) {
     EXPECT_GE(std::stod(f[10]), std::stod(f[6]) - 1e-7);
   }
   EXPECT_NE(csv.find("scene,3,2,E2,cbc,optimal,"), std::string::npos) << csv;  // seed 2 -> E2
+  // formbench's settings pass through (a part switched off for the whole run); out of range is
+  // a one-line error, exit 2.
+  const auto off = run_formbench(
+      "bench-milp --n 6 --instances 2 --shapes E1 --solvers formbench --symmetry 0 "
+      "--cluster-cut-nodes 0 --format json");
+  ASSERT_EQ(off.exit_code, 0) << off.err;
+  EXPECT_EQ(nlohmann::json::parse(off.out)["rows"][0]["formbench"]["certified"], 2);
+  const auto bad = run_formbench("bench-milp --n 3 --instances 1 --symmetry 2");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("--symmetry"), std::string::npos) << bad.err;
+  EXPECT_EQ(lines(bad.err), 1) << bad.err;
   // The text table: a header, a separator and one row per class and N.
   const auto t = run_formbench("bench-milp --n 3 --instances 1 --shapes star --solvers formbench");
   ASSERT_EQ(t.exit_code, 0) << t.err;
