@@ -359,18 +359,19 @@ ExactSolution certify_incumbent(const Model& m, const Instance& inst,
       }
       if (best_w - m.spacing < near) dec.push_back({Decision::kSpacing, i, j, k});
     }
-  // The repair margin must exceed the LP's primal tolerance, or the LP may "satisfy" the
-  // tightened constraint by violating it within tolerance.
+  // Four tries, the first whose exact point passes the checker wins:
+  //  0. margin 0, primal tolerance 1e-13;
+  //  1. margin 0, primal tolerance 0: a basic variable a rounding outside its bound (accepted at
+  //     1e-13) then leaves the basis, so the exact point lies on that bound;
+  //  2. margin 1e-11 (it must exceed the tolerance, or the LP may "satisfy" the tightened
+  //     constraint by violating it within tolerance);
+  //  3. the margin without the column bounds, restrictions of the search (the optimal-face
+  //     search's fixings) and not constraints of the formation: with a cut row tight they can
+  //     leave the margin no room. Dropping bounds of nonbasic columns keeps the basis optimal.
   LpSettings tight = lps;
-  tight.primal_feasibility_tolerance = 1e-13;
-  // The third try drops the column bounds (restrictions of the search, e.g. the optimal-face
-  // search's fixings, not constraints of the formation): with a cut row tight they can leave the
-  // margin no room. The basis stays optimal when bounds of nonbasic columns are dropped.
   std::vector<Decision> no_bounds;
   for (const Decision& d : dec)
     if (d.kind != Decision::kColumnBound) no_bounds.push_back(d);
-  // The second try asks the LP for no primal infeasibility at all: a basic variable a rounding
-  // outside its bound (accepted at 1e-13) then leaves the basis, so the exact point is on it.
   for (int attempt = 0; attempt < 4; ++attempt) {
     const double margin = attempt <= 1 ? 0.0 : 1e-11;
     tight.primal_feasibility_tolerance = attempt == 1 ? 0.0 : 1e-13;

@@ -48,6 +48,8 @@ class BranchAndBound {
   FormationResult run();
 
  private:
+  // The root LP: hull cuts, then the symmetry rows and the cluster cuts (root_basis_ kept).
+  LpStatus solve_root(LpResult* lp, int* rows);
   bool admit(long id, const std::vector<Decision>& dec, LpResult& lp, LpStatus status, int rows);
   // Branches on the open node id (taken out of st_.open); children are queued, the best one
   // is the dive's next node.
@@ -135,6 +137,35 @@ void BranchAndBound::branch(long id, const std::vector<Decision>& dec, const Ope
   queue_.set_dive(best_child);
 }
 
+LpStatus BranchAndBound::solve_root(LpResult* lp, int* rows) {
+  LpStatus status = solve_root_with_cuts(st_, lp, rows);
+  if (status == LpStatus::kOptimal && st_.s.symmetry != 0) {
+    // Symmetry-breaking rows, their classes chosen from the root point; the root again with
+    // them (they go before the hull cuts, so from scratch).
+    const std::vector<Vec2> q = targets_of(st_.model, lp->x);
+    st_.model.order_rows = symmetry_orders(st_.model, &q);
+    if (std::getenv("FORMBENCH_MILP_TRACE"))
+      std::fprintf(stderr, "symmetry: %zu order rows\n", st_.model.order_rows.size());
+    if (!st_.model.order_rows.empty()) {
+      debug_start(st_);  // the debug solution in the classes' order
+      status = solve_root_with_cuts(st_, lp, rows);
+    }
+  }
+  if (status == LpStatus::kOptimal && st_.s.cluster_cut_nodes > 0) {
+    ClusterCutStats c;
+    const double before = lp->objective;
+    status = add_cluster_cuts(st_, lp, rows, static_cast<long>(st_.s.cluster_cut_nodes), &c);
+    if (std::getenv("FORMBENCH_MILP_TRACE"))
+      std::fprintf(stderr, "cluster cuts: %d in %d rounds, %ld LPs, root %.12g -> %.12g, %.3f s\n",
+                   c.cuts, c.rounds, c.lps, before, lp->objective, st_.clock.elapsed());
+  }
+  if (status == LpStatus::kOptimal) {
+    root_basis_ = lp->basis;
+    root_rows_ = *rows;
+  }
+  return status;
+}
+
 FormationResult BranchAndBound::run() {
   debug_start(st_);
   st_.add_record(-1, {});
@@ -148,32 +179,7 @@ FormationResult BranchAndBound::run() {
   {
     LpResult lp;
     int rows = 0;
-    LpStatus status = solve_root_with_cuts(st_, &lp, &rows);
-    if (status == LpStatus::kOptimal && st_.s.symmetry != 0) {
-      // Symmetry-breaking rows, their classes chosen from the root point; the root again with
-      // them (they go before the hull cuts, so from scratch).
-      const std::vector<Vec2> q = targets_of(st_.model, lp.x);
-      st_.model.order_rows = symmetry_orders(st_.model, &q);
-      if (std::getenv("FORMBENCH_MILP_TRACE"))
-        std::fprintf(stderr, "symmetry: %zu order rows\n", st_.model.order_rows.size());
-      if (!st_.model.order_rows.empty()) {
-        debug_start(st_);  // the debug solution in the classes' order
-        status = solve_root_with_cuts(st_, &lp, &rows);
-      }
-    }
-    if (status == LpStatus::kOptimal && st_.s.cluster_cut_nodes > 0) {
-      ClusterCutStats c;
-      const double before = lp.objective;
-      status = add_cluster_cuts(st_, &lp, &rows, static_cast<long>(st_.s.cluster_cut_nodes), &c);
-      if (std::getenv("FORMBENCH_MILP_TRACE"))
-        std::fprintf(stderr,
-                     "cluster cuts: %d in %d rounds, %ld LPs, root %.12g -> %.12g, %.3f s\n",
-                     c.cuts, c.rounds, c.lps, before, lp.objective, st_.clock.elapsed());
-    }
-    if (status == LpStatus::kOptimal) {
-      root_basis_ = lp.basis;
-      root_rows_ = rows;
-    }
+    const LpStatus status = solve_root(&lp, &rows);
     if (admit(0, {}, lp, status, rows)) queue_.push(st_.open[0]->bound, 0);
   }
   if (st_.open[0] && st_.s.face_search_nodes > 0) {
