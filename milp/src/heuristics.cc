@@ -1,6 +1,7 @@
 #include "heuristics.h"
 
 #include <algorithm>
+#include <cstdint>
 #include <numeric>
 
 #include "branching.h"
@@ -170,6 +171,40 @@ HeuristicStats guided_dive(SearchState& st, const Basis& root_basis, int root_ro
   return stats;
 }
 
+namespace {
+
+// A point inside the root's optimal face (decisions face: its column fixings): the mean of the
+// root vertex and the vertices that cost + eps * r picks for a few seeded directions r, those
+// that stay on the face. Vertices pile robots up at extreme points; the mean spreads them.
+std::vector<Vec2> central_face_point(SearchState& st, const OpenNode& root,
+                                     const std::vector<Decision>& face) {
+  const Model& m = st.model;
+  const LpData<double> data = build_lp<double>(m, face);
+  std::vector<Vec2> sum = targets_of(m, root.x);
+  if (data.empty) return sum;
+  LpProblem p = to_problem(data);
+  const Eigen::VectorXd cost = p.cost;
+  int k = 1;
+  std::uint64_t state = 0x9e3779b97f4a7c15ULL;
+  for (int t = 0; t < 8 && !st.out_of_time(); ++t) {
+    for (int c = 0; c < p.num_cols(); ++c) {
+      state ^= state << 13, state ^= state >> 7, state ^= state << 17;
+      p.cost[c] = cost[c] + 1e-3 * (static_cast<double>(state >> 11) * 0x1.0p-53 - 0.5);
+    }
+    const LpResult r = solve_lp(p, &root.basis, st.s.lp);
+    if (r.status != LpStatus::kOptimal) continue;
+    const double z = cost.dot(r.x) + data.offset;
+    if (z > root.bound + 1e-9 * std::max(1.0, std::fabs(root.bound))) continue;
+    const std::vector<Vec2> q = targets_of(m, r.x);
+    for (int i = 0; i < m.n; ++i) sum[i] = sum[i] + q[i];
+    ++k;
+  }
+  for (Vec2& v : sum) v = v * (1.0 / k);
+  return sum;
+}
+
+}  // namespace
+
 HeuristicStats optimal_face_search(SearchState& st, const OpenNode& root, long node_budget) {
   const std::vector<double> d = reduced_costs(st.model, {}, root.dual);
   std::vector<Decision> dec;
@@ -179,6 +214,7 @@ HeuristicStats optimal_face_search(SearchState& st, const OpenNode& root, long n
     if (d[c] > tau) dec.push_back({Decision::kColumnBound, c, 0, 0, root.x[c]});
     if (d[c] < -tau) dec.push_back({Decision::kColumnBound, c, 1, 0, root.x[c]});
   }
+  if (st.guide.empty()) st.guide = central_face_point(st, root, dec);
   FaceSearch search(st, root.bound, node_budget);
   search.dfs(dec, root.basis, root.rows, nullptr);
   return search.stats;

@@ -22,6 +22,10 @@ struct HeuristicStats {
 
 // Runs the optimal-face search from the root's LP solution (root: its bound, basis, x and
 // duals) for at most node_budget LP solves; sets st.incumbent when it finds a formation.
+// Children are tried in the order of how little a guide point violates them, then the current
+// point: st.guide (the cluster cuts' placements), or else a central point of the face, the
+// mean of the root vertex and of the face's vertices that the cost perturbed by 1e-3 times 8
+// seeded directions picks (vertices pile robots up at extreme points; the mean spreads them).
 HeuristicStats optimal_face_search(SearchState& st, const OpenNode& root, long node_budget);
 
 // Guided dive (improvement heuristic). From the root LP (basis root_basis, root_rows rows),
