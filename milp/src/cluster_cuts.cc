@@ -7,6 +7,7 @@
 #include "branching.h"
 #include "exact.h"
 #include "node_lp.h"
+#include "symmetry.h"
 
 namespace formbench::milp::detail {
 
@@ -39,15 +40,13 @@ Model cluster_model(const Model& m, const std::vector<int>& robots, Vec2 lambda)
         const Vec2 a = s.hull[e], b = s.hull[(e + 1) % h];
         if (a.x != b.x && a.y != b.y) s.hull_cuts.push_back({k, static_cast<int>(e)});
       }
-  int prev = -1, prev_c = -1;
-  for (size_t t = 0; t < m.order_rows.size(); ++t) {
-    const OrderRow& o = m.order_rows[t];
-    const bool chain_start =
-        t == 0 || m.order_rows[t - 1].hi != o.lo || m.order_rows[t - 1].c != o.c;
-    if (chain_start) prev = local[o.lo] >= 0 ? local[o.lo] : -1, prev_c = o.c;
-    if (local[o.hi] < 0) continue;
-    if (prev >= 0) s.order_rows.push_back({prev, local[o.hi], prev_c});
-    prev = local[o.hi];
+  for (const OrderChain& chain : order_chains(m)) {
+    int prev = -1;
+    for (int i : chain.robots) {
+      if (local[i] < 0) continue;
+      if (prev >= 0) s.order_rows.push_back({prev, local[i], chain.c});
+      prev = local[i];
+    }
   }
   s.centroid_rows = false;
   s.lambda = lambda;

@@ -67,22 +67,25 @@ std::vector<OrderRow> symmetry_orders(const Model& m, const std::vector<Vec2>* r
   return rows;
 }
 
+std::vector<OrderChain> order_chains(const Model& m) {
+  std::vector<OrderChain> out;
+  for (const OrderRow& o : m.order_rows) {
+    if (out.empty() || out.back().robots.back() != o.lo || out.back().c != o.c)
+      out.push_back({{o.lo}, o.c});
+    out.back().robots.push_back(o.hi);
+  }
+  return out;
+}
+
 void canonical_order(const Model& m, std::vector<Vec2>* q) {
-  // The rows of one class are a chain lo -> hi -> ... in one coordinate: collect each chain,
-  // sort its targets by that coordinate and hand them out along the chain.
-  const std::vector<OrderRow>& rows = m.order_rows;
-  for (size_t t = 0; t < rows.size();) {
-    std::vector<int> chain = {rows[t].lo};
-    const int c = rows[t].c;
-    while (t < rows.size() && rows[t].lo == chain.back() && rows[t].c == c) {
-      chain.push_back(rows[t].hi);
-      ++t;
-    }
+  // Each chain's targets sorted by its coordinate and handed out along the chain.
+  for (const OrderChain& chain : order_chains(m)) {
+    const int c = chain.c;
     std::vector<Vec2> pts;
-    for (int i : chain) pts.push_back((*q)[i]);
+    for (int i : chain.robots) pts.push_back((*q)[i]);
     std::stable_sort(pts.begin(), pts.end(),
                      [&](Vec2 a, Vec2 b) { return coord(a, c) < coord(b, c); });
-    for (size_t k = 0; k < chain.size(); ++k) (*q)[chain[k]] = pts[k];
+    for (size_t k = 0; k < chain.robots.size(); ++k) (*q)[chain.robots[k]] = pts[k];
   }
 }
 

@@ -28,6 +28,14 @@ namespace formbench::milp::detail {
 // the root LP's targets, to choose the class of corner robots (null: the larger class).
 std::vector<OrderRow> symmetry_orders(const Model& m, const std::vector<Vec2>* root = nullptr);
 
+// The classes of m.order_rows: each one's robots in order (consecutive rows lo -> hi of one
+// coordinate c form a chain).
+struct OrderChain {
+  std::vector<int> robots;
+  int c;
+};
+std::vector<OrderChain> order_chains(const Model& m);
+
 // Permutes targets q within every class of m.order_rows so that they satisfy the order rows;
 // by the argument above the cost sum_i |p_i - q_i|_1 does not rise. (For the debug solution and
 // the lattice start's assignment.)
