@@ -20,6 +20,7 @@ add_library(formbench_milp
   src/lattice.cc
   src/propagation.cc
   src/exact.cc
+  src/exact_lp.cc
   src/rounding.cc
   src/export.cc
   src/cbc.cc

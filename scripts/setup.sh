@@ -10,6 +10,7 @@ packages=(
   libboost-dev             # CGAL's dependency
   libsuitesparse-dev       # milp: sparse factorisations
   coinor-libipopt-dev      # milp: Euclidean polish
+  qsopt-ex                 # milp: esolver, exact rational LP (last step of the exact re-solve)
   libnlopt-cxx-dev         # policy: derivative-free tuning of scripted gains
   coinor-cbc               # tests/bench: independent MILP cross-check
   nlohmann-json3-dev       # instance/weights/summary JSON

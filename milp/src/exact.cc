@@ -4,6 +4,7 @@
 
 #include <gmpxx.h>
 
+#include "exact_lp.h"
 #include "formbench/milp/formation.h"
 #include "node_lp.h"
 #include "rounding.h"
@@ -303,6 +304,55 @@ bool exact_basic_solution(const LpData<Q>& lp, const Basis& basis, std::vector<Q
   return true;
 }
 
+// Adds to *dec, for every robot without a region decision whose point test[i] is within near of
+// leaving every region, the region in which q[i] is deepest, and for every pair without a spacing
+// decision whose test points are within near of the spacing, the facet along which q's are
+// farthest apart (q: the incumbent; test: q itself, or an exact LP point of *dec).
+void complete_decisions(const Model& m, const std::vector<Vec2>& q, const std::vector<Vec2>& test,
+                        double near, std::vector<Decision>* dec) {
+  std::vector<char> region_fixed(m.n, 0), pair_fixed(m.n * m.n, 0);
+  for (const Decision& d : *dec) {
+    if (d.kind == Decision::kRegion)
+      region_fixed[d.i] = 1;
+    else if (d.kind == Decision::kSpacing)
+      pair_fixed[d.i * m.n + d.j] = 1;
+  }
+  // The region in which p is deepest and its slack (of its tightest side).
+  auto deepest = [&](Vec2 p) {
+    std::pair<int, double> best{-1, -HUGE_VAL};
+    for (int k = 0; k < static_cast<int>(m.regions.size()); ++k) {
+      const Region& r = m.regions[k];
+      double slack =
+          std::min({p.x - r.box.min.x, r.box.max.x - p.x, p.y - r.box.min.y, r.box.max.y - p.y});
+      for (size_t e = 0; e < r.ring.size(); ++e) {
+        const Vec2 a = r.ring[e], b = r.ring[(e + 1) % r.ring.size()];
+        slack = std::min(slack, cross(b - a, p - a) / norm(b - a));
+      }
+      if (slack > best.second) best = {k, slack};
+    }
+    return best;
+  };
+  // The facet along which d is widest and its width.
+  auto widest = [&](Vec2 d) {
+    std::pair<int, double> best{0, -HUGE_VAL};
+    for (int f = 0; f < static_cast<int>(m.facets.size()); ++f) {
+      const double w = dot(m.facets[f], d);
+      if (w > best.second) best = {f, w};
+    }
+    return best;
+  };
+  for (int i = 0; i < m.n; ++i) {
+    if (region_fixed[i] || deepest(test[i]).second >= near) continue;
+    const int k = deepest(q[i]).first;
+    if (k >= 0) dec->push_back({Decision::kRegion, i, -1, k});
+  }
+  for (int i = 0; i < m.n; ++i)
+    for (int j = i + 1; j < m.n; ++j) {
+      if (pair_fixed[i * m.n + j] || widest(test[i] - test[j]).second - m.spacing >= near) continue;
+      dec->push_back({Decision::kSpacing, i, j, widest(q[i] - q[j]).first});
+    }
+}
+
 }  // namespace
 
 ExactSolution certify_incumbent(const Model& m, const Instance& inst,
@@ -318,48 +368,8 @@ ExactSolution certify_incumbent(const Model& m, const Instance& inst,
   // Complete the decisions near active constraints.
   const double near = 1e-7;
   std::vector<Decision> dec = decisions;
-  std::vector<char> region_fixed(m.n, 0), pair_fixed(m.n * m.n, 0);
-  for (const Decision& d : dec) {
-    if (d.kind == Decision::kRegion)
-      region_fixed[d.i] = 1;
-    else if (d.kind == Decision::kSpacing)
-      pair_fixed[d.i * m.n + d.j] = 1;
-  }
-  for (int i = 0; i < m.n; ++i) {
-    if (region_fixed[i]) continue;
-    // The region in which q_i is deepest: slack of its tightest side.
-    int best = -1;
-    double best_slack = -HUGE_VAL;
-    for (int k = 0; k < static_cast<int>(m.regions.size()); ++k) {
-      const Region& r = m.regions[k];
-      double slack = std::min(
-          {q[i].x - r.box.min.x, r.box.max.x - q[i].x, q[i].y - r.box.min.y, r.box.max.y - q[i].y});
-      for (size_t e = 0; e < r.ring.size(); ++e) {
-        const Vec2 a = r.ring[e], b = r.ring[(e + 1) % r.ring.size()];
-        slack = std::min(slack, cross(b - a, q[i] - a) / norm(b - a));
-      }
-      if (slack > best_slack) {
-        best_slack = slack;
-        best = k;
-      }
-    }
-    if (best >= 0 && best_slack < near) dec.push_back({Decision::kRegion, i, -1, best});
-  }
-  for (int i = 0; i < m.n; ++i)
-    for (int j = i + 1; j < m.n; ++j) {
-      if (pair_fixed[i * m.n + j]) continue;
-      int k = 0;
-      double best_w = -HUGE_VAL;
-      for (int f = 0; f < static_cast<int>(m.facets.size()); ++f) {
-        const double w = dot(m.facets[f], q[i] - q[j]);
-        if (w > best_w) {
-          best_w = w;
-          k = f;
-        }
-      }
-      if (best_w - m.spacing < near) dec.push_back({Decision::kSpacing, i, j, k});
-    }
-  // Four tries, the first whose exact point passes the checker wins:
+  complete_decisions(m, q, q, near, &dec);
+  // Five tries, the first whose exact point passes the checker wins:
   //  0. margin 0, primal tolerance 1e-13;
   //  1. margin 0, primal tolerance 0: a basic variable a rounding outside its bound (accepted at
   //     1e-13) then leaves the basis, so the exact point lies on that bound;
@@ -368,10 +378,37 @@ ExactSolution certify_incumbent(const Model& m, const Instance& inst,
   //  3. the margin without the column bounds, restrictions of the search (the optimal-face
   //     search's fixings) and not constraints of the formation: with a cut row tight they can
   //     leave the margin no room. Dropping bounds of nonbasic columns keeps the basis optimal.
+  //  4. (below) the LP without the column bounds at margin 0, solved exactly by esolver.
   LpSettings tight = lps;
   std::vector<Decision> no_bounds;
   for (const Decision& d : dec)
     if (d.kind != Decision::kColumnBound) no_bounds.push_back(d);
+  // The exact point xq of decisions d (margin 0 or the margin): out, when it passes the checker.
+  auto accept = [&](const std::vector<Decision>& d, const std::vector<Q>& xq) {
+    std::vector<Q> xs(m.n), ys(m.n);
+    for (int i = 0; i < m.n; ++i) {
+      xs[i] = Q(m.anchor[i].x) + xq[col_a(i, 0)] - xq[col_b(i, 0)];
+      ys[i] = Q(m.anchor[i].y) + xq[col_a(i, 1)] - xq[col_b(i, 1)];
+    }
+    if (!exact_violation(inst, xs, ys, static_cast<int>(m.facets.size())).empty()) return false;
+    out.feasible = true;
+    // Doubles a user can take: each exact point rounded into F (exactly and by lib's contains),
+    // moving towards the inside of its region when the nearest double falls outside.
+    std::vector<Vec2> toward(m.n);
+    for (int i = 0; i < m.n; ++i) toward[i] = {nearest_double(xs[i]), nearest_double(ys[i])};
+    for (const Decision& e : d)
+      if (e.kind == Decision::kRegion) toward[e.i] = region_interior_point(m.regions[e.k]);
+    Q obj = 0;
+    for (int i = 0; i < m.n; ++i) {
+      obj += abs_q(Q(inst.robots[i].x) - xs[i]) + abs_q(Q(inst.robots[i].y) - ys[i]);
+      out.targets.push_back(round_into_footprint(inst.footprint, xs[i], ys[i], toward[i]));
+      xs[i].canonicalize();
+      ys[i].canonicalize();
+      out.exact_targets.push_back({xs[i].get_str(), ys[i].get_str()});
+    }
+    out.objective = nearest_double(obj);
+    return true;
+  };
   for (int attempt = 0; attempt < 4; ++attempt) {
     const double margin = attempt <= 1 ? 0.0 : 1e-11;
     tight.primal_feasibility_tolerance = attempt == 1 ? 0.0 : 1e-13;
@@ -387,32 +424,27 @@ ExactSolution certify_incumbent(const Model& m, const Instance& inst,
     const LpResult lr = solve_lp(p, &warm, tight);
     out.lp_iterations += lr.iterations;
     if (lr.status != LpStatus::kOptimal) continue;
-    const LpData<Q> lq = build_lp<Q>(m, dec, Q(margin));
     std::vector<Q> xq;
-    if (!exact_basic_solution(lq, lr.basis, &xq)) continue;
-    std::vector<Q> xs(m.n), ys(m.n);
-    for (int i = 0; i < m.n; ++i) {
-      xs[i] = Q(m.anchor[i].x) + xq[col_a(i, 0)] - xq[col_b(i, 0)];
-      ys[i] = Q(m.anchor[i].y) + xq[col_a(i, 1)] - xq[col_b(i, 1)];
-    }
-    if (!exact_violation(inst, xs, ys, static_cast<int>(m.facets.size())).empty()) continue;
-    out.feasible = true;
-    // Doubles a user can take: each exact point rounded into F (exactly and by lib's contains),
-    // moving towards the inside of its region when the nearest double falls outside.
-    std::vector<Vec2> toward(m.n);
-    for (int i = 0; i < m.n; ++i) toward[i] = {nearest_double(xs[i]), nearest_double(ys[i])};
-    for (const Decision& d : dec)
-      if (d.kind == Decision::kRegion) toward[d.i] = region_interior_point(m.regions[d.k]);
-    Q obj = 0;
-    for (int i = 0; i < m.n; ++i) {
-      obj += abs_q(Q(inst.robots[i].x) - xs[i]) + abs_q(Q(inst.robots[i].y) - ys[i]);
-      out.targets.push_back(round_into_footprint(inst.footprint, xs[i], ys[i], toward[i]));
-      xs[i].canonicalize();
-      ys[i].canonicalize();
-      out.exact_targets.push_back({xs[i].get_str(), ys[i].get_str()});
-    }
-    out.objective = nearest_double(obj);
-    return out;
+    if (!exact_basic_solution(build_lp<Q>(m, dec, Q(margin)), lr.basis, &xq)) continue;
+    if (accept(dec, xq)) return out;
+  }
+  // 4. The LP of the decisions without the search's column bounds, margin 0, solved exactly
+  //    (exact_lp.h, esolver, at most 5 s a round): on rigid formations no basis of the
+  //    floating-point solver solves exactly into a feasible point.
+  //    The LP's optimum need not be the incumbent's point: where it leaves F or brings a pair
+  //    closer than the spacing, the incumbent's choice there joins the decisions (a few rounds).
+  std::vector<Decision> ex = no_bounds;
+  for (int round = 0; round < 8; ++round) {
+    std::vector<Q> xq;
+    if (!solve_exact_lp(build_lp<Q>(m, ex), &xq, 5.0)) break;
+    if (accept(ex, xq)) return out;
+    std::vector<Vec2> p(m.n);
+    for (int i = 0; i < m.n; ++i)
+      p[i] = {nearest_double(Q(m.anchor[i].x) + xq[col_a(i, 0)] - xq[col_b(i, 0)]),
+              nearest_double(Q(m.anchor[i].y) + xq[col_a(i, 1)] - xq[col_b(i, 1)])};
+    const size_t before = ex.size();
+    complete_decisions(m, q, p, near, &ex);
+    if (ex.size() == before) break;
   }
   return out;
 }

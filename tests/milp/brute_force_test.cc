@@ -1,7 +1,9 @@
 // Brute force on tiny instances: every combination of region (rectangle or convex piece) per
 // robot and spacing half-plane per pair is solved as an LP by CGAL's exact LP solver (an
 // implementation independent of formbench's), and the best of them must equal the
-// branch-and-bound optimum.
+// branch-and-bound optimum. The same CGAL solver is the oracle of the exact LP (esolver) that
+// ends the incumbent's exact re-solve.
+#include <gmpxx.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -13,6 +15,7 @@
 #include "formbench/lib/generators.h"
 #include "formbench/lib/random.h"
 #include "formbench/milp/formation.h"
+#include "milp/src/exact_lp.h"
 #include "tests/milp/feasibility_checker_test_helper.h"
 
 namespace formbench::milp {
@@ -198,6 +201,91 @@ TEST(BruteForce, PolygonWithAHoleAroundTheComN2) {
     }
     check_against_brute_force(inst, pieces);
   }
+}
+
+mpq_class to_q(const CGAL::Gmpzf& f) {
+  const mpq_class q{mpz_class(f.man())};
+  const mpz_class two_e = mpz_class(1) << static_cast<mp_bitcnt_t>(std::labs(f.exp()));
+  return f.exp() >= 0 ? mpq_class(q * two_e) : mpq_class(q / two_e);
+}
+
+// Random boxed LPs with dyadic data (as every LP of the solver has: built from doubles by + - x),
+// some rows scaled by 2^-50 (long exact decimals in the LP file): esolver's status and optimum
+// equal CGAL's exact solver's, and its point satisfies every bound and row exactly.
+TEST(ExactLp, EsolverMatchesCgalsExactSolver) {
+  Rng rng(77);
+  int optimal = 0, infeasible = 0;
+  for (int t = 0; t < 60; ++t) {
+    const int n = 2 + t % 5, m = 1 + (t / 5) % 4;
+    auto dyadic = [&](int lo, int hi) {
+      return static_cast<double>(lo + static_cast<int>(rng.uniform(0, 1) * (hi - lo + 1))) / 8;
+    };
+    detail::LpData<mpq_class> lp;
+    Program prog(CGAL::SMALLER, true, 0, true, 0);
+    lp.cols = n;
+    for (int c = 0; c < n; ++c) {
+      const double lo = dyadic(-16, 0), hi = lo + dyadic(0, 16), cost = dyadic(-8, 8);
+      lp.col_lo.push_back(mpq_class(lo));
+      lp.col_hi.push_back(mpq_class(hi));
+      lp.col_cost.push_back(mpq_class(cost));
+      prog.set_l(c, true, lo);
+      prog.set_u(c, true, hi);
+      prog.set_c(c, cost);
+    }
+    int row = 0;
+    for (int r = 0; r < m; ++r) {
+      const double scale = r == 1 && t % 3 == 0 ? std::ldexp(1.0, -50) : 1.0;
+      std::vector<std::pair<int, mpq_class>> terms;
+      std::vector<std::pair<int, double>> dterms;
+      for (int c = 0; c < n; ++c) {
+        const double a = dyadic(-4, 4) * scale;
+        if (a == 0) continue;
+        terms.push_back({c, mpq_class(a)});
+        dterms.push_back({c, a});
+      }
+      const double rhs = dyadic(-8, 8) * scale, width = dyadic(0, 8) * scale;
+      const int kind = (t + r) % 4;  // >=, <=, =, ranged
+      lp.rows.push_back(terms);
+      lp.row_lo.push_back(mpq_class(rhs));
+      lp.row_hi.push_back(mpq_class(kind == 3 ? rhs + width : rhs));
+      lp.row_lo_inf.push_back(kind == 1);
+      lp.row_hi_inf.push_back(kind == 0);
+      auto add = [&](CGAL::Comparison_result rel, double b) {
+        for (const auto& [c, a] : dterms) prog.set_a(c, row, a);
+        prog.set_r(row, rel);
+        prog.set_b(row, b);
+        ++row;
+      };
+      if (kind == 0 || kind == 3) add(CGAL::LARGER, rhs);
+      if (kind == 1) add(CGAL::SMALLER, rhs);
+      if (kind == 2) add(CGAL::EQUAL, rhs);
+      if (kind == 3) add(CGAL::SMALLER, rhs + width);
+    }
+    const Solution ref = CGAL::solve_linear_program(prog, CGAL::Gmpzf());
+    std::vector<mpq_class> x;
+    const bool ok = detail::solve_exact_lp(lp, &x);
+    ASSERT_EQ(ok, ref.is_optimal()) << "LP " << t;
+    if (!ok) {
+      ++infeasible;
+      continue;
+    }
+    ++optimal;
+    mpq_class obj = 0;
+    for (int c = 0; c < n; ++c) {
+      EXPECT_TRUE(x[c] >= lp.col_lo[c] && x[c] <= lp.col_hi[c]) << "LP " << t;
+      obj += lp.col_cost[c] * x[c];
+    }
+    for (size_t r = 0; r < lp.rows.size(); ++r) {
+      mpq_class v = 0;
+      for (const auto& [c, a] : lp.rows[r]) v += a * x[c];
+      EXPECT_TRUE(lp.row_lo_inf[r] || v >= lp.row_lo[r]) << "LP " << t << " row " << r;
+      EXPECT_TRUE(lp.row_hi_inf[r] || v <= lp.row_hi[r]) << "LP " << t << " row " << r;
+    }
+    const auto value = ref.objective_value();
+    EXPECT_EQ(obj * to_q(value.denominator()), to_q(value.numerator())) << "LP " << t;
+  }
+  EXPECT_GE(optimal, 20);
+  EXPECT_GE(infeasible, 5);
 }
 
 }  // namespace
