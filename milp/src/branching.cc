@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 
 #include "node_lp.h"
 
@@ -228,6 +229,59 @@ double estimated_subtrees(const SearchState& st, const OpenNode& node,
   return cost;
 }
 
+namespace {
+
+// One key per candidate: kind, robot and the pair's other robot (or the hole piece).
+std::uint64_t pseudocost_key(const Branching& b) {
+  const int second = b.kind == Decision::kSpacing ? b.j : (b.kind == Decision::kHoleEdge ? b.k : 0);
+  return (static_cast<std::uint64_t>(b.i) << 35) | (static_cast<std::uint64_t>(second) << 3) |
+         static_cast<std::uint64_t>(b.kind);
+}
+
+// Records the children's bound rises over node of candidate b (violation b.amount).
+void record(SearchState& st, const OpenNode& node, const Branching& b,
+            const std::vector<ChildLp>& children) {
+  if (b.amount <= 0) return;
+  Pseudocost& pc = st.pseudocosts[pseudocost_key(b)];
+  const size_t k = children.size();
+  if (pc.rise_sum.size() != k)
+    pc = {0, std::vector<double>(k, 0.0), std::vector<int>(k, 0), std::vector<int>(k, 0)};
+  for (size_t c = 0; c < k; ++c) {
+    if (children[c].status == LpStatus::kInfeasible) {
+      ++pc.infeasible[c];
+    } else if (children[c].status == LpStatus::kOptimal) {
+      pc.rise_sum[c] += std::max(children[c].lp.objective - node.bound, 0.0) / b.amount;
+      ++pc.feasible[c];
+    }
+  }
+  ++pc.observations;
+}
+
+// estimated_subtrees from b's pseudocost (its mean rises times b.amount); false when b has fewer
+// than reliable observations.
+bool estimated_from_pseudocost(const SearchState& st, const OpenNode& node, const Branching& b,
+                               int reliable, double* cost) {
+  const auto it = st.pseudocosts.find(pseudocost_key(b));
+  if (it == st.pseudocosts.end() || it->second.observations < reliable) return false;
+  const Pseudocost& pc = it->second;
+  const double inc = st.incumbent.value;
+  const double gap = inc < HUGE_VAL ? std::max(inc - node.bound, 1e-9)
+                                    : std::max(1e-2 * std::fabs(node.bound), 1e-6);
+  double sum = 0;
+  for (size_t c = 0; c < pc.rise_sum.size(); ++c) {
+    const int seen = pc.feasible[c] + pc.infeasible[c];
+    if (seen == 0 || pc.feasible[c] == 0) continue;  // never seen open: counts as closing
+    const double open = static_cast<double>(pc.feasible[c]) / seen;
+    const double delta = pc.rise_sum[c] / pc.feasible[c] * b.amount;
+    if (inc < HUGE_VAL && node.bound + delta >= inc - st.prune_tolerance()) continue;
+    sum += open * std::min(1e6, gap / std::max(delta, 1e-6 * gap));
+  }
+  *cost = sum;
+  return true;
+}
+
+}  // namespace
+
 BranchChoice choose_branching(SearchState& st, const std::vector<Decision>& base,
                               const OpenNode& node, const std::vector<Vec2>& q,
                               const Branching& first) {
@@ -240,18 +294,32 @@ BranchChoice choose_branching(SearchState& st, const std::vector<Decision>& base
     best.children = solve_children(st, base, node, first, factor);
     return best;
   }
+  const int reliable = static_cast<int>(st.s.branching_reliability);
   double best_cost = HUGE_VAL;
   for (const Branching& b : candidates(st.model, base, q, st.s.feasibility_tolerance, limit)) {
-    std::vector<ChildLp> ch = solve_children(st, base, node, b, factor);
-    const double cost = estimated_subtrees(st, node, ch);
-    if (cost < best_cost) {
-      best_cost = cost;
-      best.b = b;
-      best.children = std::move(ch);
+    double cost = 0;
+    if (reliable > 0 && estimated_from_pseudocost(st, node, b, reliable, &cost)) {
+      if (cost < best_cost) {
+        best_cost = cost;
+        best.b = b;
+        best.children.clear();  // solved below
+      }
+    } else {
+      std::vector<ChildLp> ch = solve_children(st, base, node, b, factor);
+      if (reliable > 0) record(st, node, b, ch);
+      cost = estimated_subtrees(st, node, ch);
+      if (cost < best_cost) {
+        best_cost = cost;
+        best.b = b;
+        best.children = std::move(ch);
+      }
     }
     if (cost == 0) break;  // every child closes
   }
-  if (best.children.empty()) best.children = solve_children(st, base, node, first, factor);
+  if (best.children.empty()) {
+    best.children = solve_children(st, base, node, best.b, factor);
+    if (reliable > 0) record(st, node, best.b, best.children);
+  }
   return best;
 }
 

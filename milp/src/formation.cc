@@ -31,6 +31,10 @@ const std::vector<OptionInfo>& settings_table() {
       {"strong-branching",
        "region and spacing candidates (each) tried by strong branching at each node (1: none)", 1.0,
        100.0, 4.0, &Settings::strong_branching_candidates},
+      {"branching-reliability",
+       "strong-branching candidates solved at this many nodes are scored by their pseudocosts "
+       "(0: strong branching always), an integer",
+       0.0, 1e6, 4.0, &Settings::branching_reliability},
       {"face-search-nodes",
        "LP solves of the optimal-face search before the tree search (0: none), an integer", 0.0,
        1e7, 1000.0, &Settings::face_search_nodes},
@@ -68,6 +72,8 @@ void validate_settings(const Settings& s) {
   }
   require(s.strong_branching_candidates == std::floor(s.strong_branching_candidates),
           "option --strong-branching must be an integer");
+  require(s.branching_reliability == std::floor(s.branching_reliability),
+          "option --branching-reliability must be an integer");
   require(s.face_search_nodes == std::floor(s.face_search_nodes),
           "option --face-search-nodes must be an integer");
   require(s.cluster_cut_nodes == std::floor(s.cluster_cut_nodes),

@@ -12,8 +12,10 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <memory>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include "formbench/milp/formation.h"
@@ -59,6 +61,14 @@ class Clock {
   std::chrono::steady_clock::time_point t0_;
 };
 
+// The children's bound rises of one branching candidate (a robot's region split, a pair's
+// spacing split) over the nodes where its children were solved, per unit of its violation.
+struct Pseudocost {
+  int observations = 0;
+  std::vector<double> rise_sum;  // per child: sum of (bound rise / violation), feasible ones
+  std::vector<int> feasible, infeasible;
+};
+
 struct SearchState {
   SearchState(const Instance& inst, const Settings& s, const Clock& clock)
       : inst(inst), s(s), clock(clock) {}
@@ -82,6 +92,9 @@ struct SearchState {
   // Where the root's clusters place their robots best (cluster_cuts.h; empty without cuts): the
   // optimal-face search tries first the disjuncts this point satisfies.
   std::vector<Vec2> guide;
+  // What strong branching has seen of each candidate (branching.h): key -> per child, the
+  // bound rises per unit of violation and how often the child was infeasible.
+  std::unordered_map<std::uint64_t, Pseudocost> pseudocosts;
 
   double prune_tolerance() const {
     return std::max(s.absolute_gap, s.relative_gap * std::fabs(incumbent.value));

@@ -99,6 +99,33 @@ TEST(SearchParts, StrongBranchingGivesTheSameCertifiedOptimum) {
   }
 }
 
+// Reliability branching (pseudocosts of the candidates strong branching has solved) changes
+// the tree, never the certified optimum; no node containing a known optimum is cut off. It must
+// change some tree (else the pseudocosts were never used).
+TEST(SearchParts, ReliabilityBranchingGivesTheSameCertifiedOptimum) {
+  int changed = 0;
+  for (int e = 1; e <= 5; ++e)
+    for (unsigned seed : {2u, 3u}) {
+      SCOPED_TRACE("E" + std::to_string(e) + " seed " + std::to_string(seed));
+      const Instance inst = e_scene(static_cast<Env>(e), 12, seed);
+      Settings always = default_settings();
+      always.branching_reliability = 0;
+      const FormationResult ref = closest_balanced_formation(inst, always);
+      expect_certified(inst, ref);
+      for (double k : {1.0, 4.0}) {
+        Settings s = default_settings();
+        s.branching_reliability = k;
+        s.debug_solution = ref.targets;
+        const FormationResult r = closest_balanced_formation(inst, s);
+        expect_certified(inst, r);
+        EXPECT_NEAR(r.objective, ref.objective, 1e-7);
+        EXPECT_EQ(r.debug_violations, 0) << r.debug_message;
+        changed += r.nodes != ref.nodes;
+      }
+    }
+  EXPECT_GE(changed, 3);
+}
+
 TEST(SearchParts, FaceSearchClosesRootCostInstancesAtOnce) {
   // rect N = 50 (seed 2): the optimum is the root bound; the face search finds it, so the tree
   // is the root alone plus the search's own LP solves, far below the plain tree's count.

@@ -38,6 +38,11 @@ struct Settings {
   // the one with the fewest estimated open subtrees is taken (branching.h). 1 turns it off. An
   // integer.
   double strong_branching_candidates = 4;
+  // Reliability branching: a strong-branching candidate (a robot's region split, a pair's spacing
+  // split) whose children have been solved at this many nodes is scored from their mean bound
+  // rises per unit of violation (pseudocosts) instead of solving its children again. 0: every
+  // candidate is strong-branched at every node. An integer.
+  double branching_reliability = 4;
   // Optimal-face search (heuristics.h): LP solves of the depth-first search restricted to the
   // root's optimal face, run before the tree search. 0 turns it off. An integer.
   double face_search_nodes = 1000;
