@@ -209,6 +209,7 @@ LpStatus add_cluster_cuts(SearchState& st, LpResult* lp, int* rows, long node_li
   if (node_limit <= 0 || !m.centroid_rows || m.n < 2) return status;
   std::vector<Vec2> placed(m.n);
   std::vector<char> has(m.n, 0);
+  const double root_bound = lp->objective;
   for (int round = 0; round < 10 && !st.out_of_time(); ++round) {
     if (lp->row_dual.size() < 2) break;
     const Vec2 lambda{lp->row_dual[0], lp->row_dual[1]};  // the centroid rows come first
@@ -252,6 +253,16 @@ LpStatus add_cluster_cuts(SearchState& st, LpResult* lp, int* rows, long node_li
     st.guide = targets_of(m, lp->x);
     for (int i = 0; i < m.n; ++i)
       if (has[i]) st.guide[i] = placed[i];
+    // Rows that did not raise the root bound at all leave the LP (the root's optimum is the
+    // same without them): on rect N = 200 the LP meets dozens of them at no cost, paying a + b
+    // without moving anything, and they only slowed every face-search LP (seed 7: 63 rows, the
+    // face search 5.6 -> 2.6 s). Rows that raised it stay, those with a zero dual included:
+    // they bind deeper in the tree (dropping them made scene N = 20 seed 13 1.8 -> 9.3 s).
+    if (lp->objective <= root_bound + 1e-9 * std::max(1.0, std::fabs(root_bound))) {
+      m.cluster_cuts.clear();
+      status = solve_node_lp(m, {}, nullptr, 0, st.s.lp, lp, rows, &st.lp_iterations);
+    }
+    stats->kept = static_cast<int>(m.cluster_cuts.size());
   }
   return status;
 }

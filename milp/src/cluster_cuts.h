@@ -27,6 +27,7 @@ namespace formbench::milp::detail {
 struct ClusterCutStats {
   int rounds = 0;
   int cuts = 0;
+  int kept = 0;  // cuts left in the model (none when they did not raise the root bound)
   long lps = 0;  // LPs of the clusters' searches
 };
 
@@ -34,7 +35,8 @@ struct ClusterCutStats {
 // *lp are closer than the spacing (at most 8 robots, from the most conflicted one), each one's
 // z_C from at most node_limit LPs; violated rows are appended to st.model.cluster_cuts and the
 // root re-solved warm (*lp, *rows updated); st.guide becomes the root point with every
-// clustered robot at its cluster's cheapest placement (the optimal-face search's guide).
+// clustered robot at its cluster's cheapest placement (the optimal-face search's guide). When
+// the rows did not raise the root bound they are removed again (the guide stays).
 // Returns the root's status.
 LpStatus add_cluster_cuts(SearchState& st, LpResult* lp, int* rows, long node_limit,
                           ClusterCutStats* stats);

@@ -38,7 +38,10 @@ class FaceSearch {
   // parent_factor: the parent's factored basis (children start from it without refactoring).
   bool dfs(std::vector<Decision>& dec, const Basis& parent, int parent_rows,
            const BasisFactor* parent_factor) {
-    if (stats.nodes >= budget_ || st_.out_of_time()) return false;
+    // At most half the time limit: deep in the tree of N = 200 a face LP costs ~10 ms (the
+    // basis grows with the depth), and a search that finds nothing must leave the lattice start
+    // and the tree their time (rect N = 200 seeds 3, 17: 9.6 s of 10, no formation at all).
+    if (stats.nodes >= budget_ || st_.clock.elapsed() > 0.5 * st_.s.time_limit_s) return false;
     ++stats.nodes;
     LpResult lp;
     int rows = 0;

@@ -156,8 +156,9 @@ LpStatus BranchAndBound::solve_root(LpResult* lp, int* rows) {
     const double before = lp->objective;
     status = add_cluster_cuts(st_, lp, rows, static_cast<long>(st_.s.cluster_cut_nodes), &c);
     if (std::getenv("FORMBENCH_MILP_TRACE"))
-      std::fprintf(stderr, "cluster cuts: %d in %d rounds, %ld LPs, root %.12g -> %.12g, %.3f s\n",
-                   c.cuts, c.rounds, c.lps, before, lp->objective, st_.clock.elapsed());
+      std::fprintf(
+          stderr, "cluster cuts: %d in %d rounds (%d kept), %ld LPs, root %.12g -> %.12g, %.3f s\n",
+          c.cuts, c.rounds, c.kept, c.lps, before, lp->objective, st_.clock.elapsed());
   }
   if (status == LpStatus::kOptimal) {
     root_basis_ = lp->basis;

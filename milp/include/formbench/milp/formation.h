@@ -44,7 +44,9 @@ struct Settings {
   // candidate is strong-branched at every node. An integer.
   double branching_reliability = 4;
   // Optimal-face search (heuristics.h): LP solves of the depth-first search restricted to the
-  // root's optimal face, run before the tree search. 0 turns it off. An integer.
+  // root's optimal face, run before the tree search, and within the first half of
+  // time_limit_s (so the limit can change its outcome before the limit is reached). 0: off. An
+  // integer.
   double face_search_nodes = 1000;
   // Reduced-cost bound tightening at every node with an incumbent (propagation.h).
   double reduced_cost_tightening = 1;  // 0 or 1
