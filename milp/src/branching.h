@@ -67,7 +67,10 @@ double estimated_subtrees(const SearchState& st, const OpenNode& node,
 // (Settings::strong_branching_candidates > 1): up to that many region candidates (robots
 // outside F, most violated first) and as many spacing candidates (most violated pairs) are
 // tried and the one with the fewest estimated subtrees is taken (ties: the earlier
-// candidate); otherwise first (find_violation's choice).
+// candidate); otherwise first (find_violation's choice). With Settings::branching_reliability
+// R > 0 a candidate whose children were solved at R nodes is scored from its pseudocosts
+// (SearchState::pseudocosts: per child the mean bound rise per unit of violation, times its
+// violation now) without solving them; every solved candidate adds to its pseudocosts.
 struct BranchChoice {
   Branching b;
   std::vector<ChildLp> children;
