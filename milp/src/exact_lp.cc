@@ -1,7 +1,6 @@
 #include "exact_lp.h"
 
-#include <sys/wait.h>
-#include <unistd.h>
+#include <unistd.h>  // rmdir
 
 #include <cstdio>
 #include <cstdlib>
