@@ -1,8 +1,6 @@
 // `formbench bench-milp`: the exact solver against CBC and HiGHS on seeded instances of several
 // classes, side by side in one run (issue 13). Every solve is a CSV row; each class and N gets
 // a table row with proven counts, times, time ratios and the largest disagreement.
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
@@ -20,6 +18,7 @@
 #include "formbench/lib/instance.h"
 #include "formbench/lib/io.h"
 #include "formbench/lib/scene.h"
+#include "formbench/lib/scratch_dir.h"
 #include "formbench/milp/cbc.h"
 #include "formbench/milp/export.h"
 #include "formbench/milp/formation.h"
@@ -187,14 +186,14 @@ const char* kPython = "/usr/bin/python3";
 
 Outcome solve_highs(const Instance& inst, double limit) {
   Outcome o;
-  char dir_template[] = "/tmp/formbench_highs_XXXXXX";
-  const char* dir = mkdtemp(dir_template);
-  if (!dir) {
+  const ScratchDir dir("formbench_highs_");
+  if (!dir.ok()) {
     o.status = "error";
     o.message = "cannot create a temporary directory";
     return o;
   }
-  const std::string d(dir), mps = d + "/model.mps", py = d + "/highs.py", out = d + "/out.json";
+  const std::string mps = dir.file("model.mps"), py = dir.file("highs.py"),
+                    out = dir.file("out.json");
   {
     std::ofstream f(mps);
     milp::write_milp_mps(f, inst);
@@ -202,8 +201,8 @@ Outcome solve_highs(const Instance& inst, double limit) {
   }
   // A hard stop well beyond HiGHS's own limit, so a stuck process cannot stall the benchmark.
   const std::string cmd =
-      fmt::format("timeout -s KILL {} {} {} {} {} > {} 2> {}/err.txt",
-                  static_cast<long>(2 * limit + 60), kPython, py, mps, limit, out, d);
+      fmt::format("timeout -s KILL {} {} {} {} {} > {} 2> {}", static_cast<long>(2 * limit + 60),
+                  kPython, py, mps, limit, out, dir.file("err.txt"));
   const int rc = std::system(cmd.c_str());
   std::ifstream in(out);
   try {
@@ -217,7 +216,6 @@ Outcome solve_highs(const Instance& inst, double limit) {
     o.status = "error";
     o.message = std::string("highs did not run: ") + e.what();
   }
-  std::system(("rm -rf '" + d + "'").c_str());
   return o;
 }
 

@@ -8,11 +8,13 @@
 #include <atomic>
 #include <cerrno>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <streambuf>
 
 #include "formbench/lib/error.h"
+#include "formbench/lib/scratch_dir.h"
 
 namespace formbench {
 namespace {
@@ -215,6 +217,17 @@ std::string read_input_file(const std::string& path, std::uintmax_t max_bytes) {
   }
   ::close(fd);
   return text;
+}
+
+ScratchDir::ScratchDir(const std::string& prefix) {
+  std::string templ = "/tmp/" + prefix + "XXXXXX";
+  if (::mkdtemp(templ.data())) path_ = templ;
+}
+
+ScratchDir::~ScratchDir() {
+  if (path_.empty()) return;
+  std::error_code ignored;
+  std::filesystem::remove_all(path_, ignored);
 }
 
 }  // namespace formbench

@@ -210,11 +210,27 @@ std::vector<ChildLp> solve_children(SearchState& st, const std::vector<Decision>
   return out;
 }
 
+namespace {
+
+// The gap a child's bound rise is measured against: the incumbent's distance to the node's
+// bound (at least 1e-9), or 1 % of the bound (at least 1e-6) without an incumbent.
+double subtree_gap(const SearchState& st, const OpenNode& node) {
+  const double inc = st.incumbent.value;
+  return inc < HUGE_VAL ? std::max(inc - node.bound, 1e-9)
+                        : std::max(1e-2 * std::fabs(node.bound), 1e-6);
+}
+
+// The subtrees an open child whose bound rises by delta is expected to leave (capped at 1e6).
+double open_subtrees(double gap, double delta) {
+  return std::min(1e6, gap / std::max(delta, 1e-6 * gap));
+}
+
+}  // namespace
+
 double estimated_subtrees(const SearchState& st, const OpenNode& node,
                           const std::vector<ChildLp>& children) {
   const double inc = st.incumbent.value;
-  const double gap = inc < HUGE_VAL ? std::max(inc - node.bound, 1e-9)
-                                    : std::max(1e-2 * std::fabs(node.bound), 1e-6);
+  const double gap = subtree_gap(st, node);
   double cost = 0;
   for (const ChildLp& c : children) {
     if (c.status == LpStatus::kInfeasible) continue;
@@ -223,8 +239,7 @@ double estimated_subtrees(const SearchState& st, const OpenNode& node,
       continue;
     }
     if (inc < HUGE_VAL && c.lp.objective >= inc - st.prune_tolerance()) continue;
-    const double delta = std::max(c.lp.objective - node.bound, 0.0);
-    cost += std::min(1e6, gap / std::max(delta, 1e-6 * gap));
+    cost += open_subtrees(gap, std::max(c.lp.objective - node.bound, 0.0));
   }
   return cost;
 }
@@ -243,15 +258,13 @@ void record(SearchState& st, const OpenNode& node, const Branching& b,
             const std::vector<ChildLp>& children) {
   if (b.amount <= 0) return;
   Pseudocost& pc = st.pseudocosts[pseudocost_key(b)];
-  const size_t k = children.size();
-  if (pc.rise_sum.size() != k)
-    pc = {0, std::vector<double>(k, 0.0), std::vector<int>(k, 0), std::vector<int>(k, 0)};
-  for (size_t c = 0; c < k; ++c) {
+  if (pc.child.size() != children.size()) pc = {0, std::vector<Pseudocost::Child>(children.size())};
+  for (size_t c = 0; c < children.size(); ++c) {
     if (children[c].status == LpStatus::kInfeasible) {
-      ++pc.infeasible[c];
+      ++pc.child[c].infeasible;
     } else if (children[c].status == LpStatus::kOptimal) {
-      pc.rise_sum[c] += std::max(children[c].lp.objective - node.bound, 0.0) / b.amount;
-      ++pc.feasible[c];
+      pc.child[c].rise_sum += std::max(children[c].lp.objective - node.bound, 0.0) / b.amount;
+      ++pc.child[c].feasible;
     }
   }
   ++pc.observations;
@@ -263,18 +276,15 @@ bool estimated_from_pseudocost(const SearchState& st, const OpenNode& node, cons
                                int reliable, double* cost) {
   const auto it = st.pseudocosts.find(pseudocost_key(b));
   if (it == st.pseudocosts.end() || it->second.observations < reliable) return false;
-  const Pseudocost& pc = it->second;
   const double inc = st.incumbent.value;
-  const double gap = inc < HUGE_VAL ? std::max(inc - node.bound, 1e-9)
-                                    : std::max(1e-2 * std::fabs(node.bound), 1e-6);
+  const double gap = subtree_gap(st, node);
   double sum = 0;
-  for (size_t c = 0; c < pc.rise_sum.size(); ++c) {
-    const int seen = pc.feasible[c] + pc.infeasible[c];
-    if (seen == 0 || pc.feasible[c] == 0) continue;  // never seen open: counts as closing
-    const double open = static_cast<double>(pc.feasible[c]) / seen;
-    const double delta = pc.rise_sum[c] / pc.feasible[c] * b.amount;
+  for (const Pseudocost::Child& c : it->second.child) {
+    if (c.feasible == 0) continue;  // never seen open: counts as closing
+    const double open = static_cast<double>(c.feasible) / (c.feasible + c.infeasible);
+    const double delta = c.rise_sum / c.feasible * b.amount;
     if (inc < HUGE_VAL && node.bound + delta >= inc - st.prune_tolerance()) continue;
-    sum += open * std::min(1e6, gap / std::max(delta, 1e-6 * gap));
+    sum += open * open_subtrees(gap, delta);
   }
   *cost = sum;
   return true;

@@ -1,7 +1,6 @@
 #include "formbench/milp/cbc.h"
 
 #include <sys/wait.h>
-#include <unistd.h>
 
 #include <chrono>
 #include <cmath>
@@ -10,6 +9,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "formbench/lib/scratch_dir.h"
 #include "formbench/milp/export.h"
 
 namespace formbench::milp {
@@ -17,13 +17,12 @@ namespace formbench::milp {
 CbcResult solve_with_cbc(const Instance& instance, double time_limit_s,
                          const std::string& extra_options, int spacing_facets) {
   CbcResult res;
-  char dir_template[] = "/tmp/formbench_cbc_XXXXXX";
-  const char* dir = mkdtemp(dir_template);
-  if (!dir) {
+  const ScratchDir dir("formbench_cbc_");
+  if (!dir.ok()) {
     res.message = "cannot create a temporary directory";
     return res;
   }
-  const std::string mps = std::string(dir) + "/model.mps", sol = std::string(dir) + "/model.sol";
+  const std::string mps = dir.file("model.mps"), sol = dir.file("model.sol");
   {
     std::ofstream f(mps);
     write_milp_mps(f, instance, spacing_facets);
@@ -33,8 +32,8 @@ CbcResult solve_with_cbc(const Instance& instance, double time_limit_s,
   // -sec 10): a hard stop at 1.5 T + 5 s, reported as a time limit without a solution.
   const long wall = static_cast<long>(1.5 * time_limit_s + 5);
   cmd << "timeout -s KILL " << wall << " cbc " << mps << " -ratioGap 0 -allowableGap 1e-9 -sec "
-      << time_limit_s << " " << extra_options << " -solve -solu " << sol << " > " << dir
-      << "/log.txt 2>&1";
+      << time_limit_s << " " << extra_options << " -solve -solu " << sol << " > "
+      << dir.file("log.txt") << " 2>&1";
   const auto t0 = std::chrono::steady_clock::now();
   const int rc = std::system(cmd.str().c_str());
   res.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -66,10 +65,6 @@ CbcResult solve_with_cbc(const Instance& instance, double time_limit_s,
   } else {
     res.message = "cbc did not run (exit " + std::to_string(rc) + ")";
   }
-  std::remove(mps.c_str());
-  std::remove(sol.c_str());
-  std::remove((std::string(dir) + "/log.txt").c_str());
-  rmdir(dir);
   return res;
 }
 

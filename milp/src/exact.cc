@@ -341,15 +341,20 @@ void complete_decisions(const Model& m, const std::vector<Vec2>& q, const std::v
     }
     return best;
   };
+  const bool same = &test == &q;  // the first completion: the choice is the test's own
   for (int i = 0; i < m.n; ++i) {
-    if (region_fixed[i] || deepest(test[i]).second >= near) continue;
-    const int k = deepest(q[i]).first;
+    if (region_fixed[i]) continue;
+    const std::pair<int, double> at_test = deepest(test[i]);
+    if (at_test.second >= near) continue;
+    const int k = same ? at_test.first : deepest(q[i]).first;
     if (k >= 0) dec->push_back({Decision::kRegion, i, -1, k});
   }
   for (int i = 0; i < m.n; ++i)
     for (int j = i + 1; j < m.n; ++j) {
-      if (pair_fixed[i * m.n + j] || widest(test[i] - test[j]).second - m.spacing >= near) continue;
-      dec->push_back({Decision::kSpacing, i, j, widest(q[i] - q[j]).first});
+      if (pair_fixed[i * m.n + j]) continue;
+      const std::pair<int, double> at_test = widest(test[i] - test[j]);
+      if (at_test.second - m.spacing >= near) continue;
+      dec->push_back({Decision::kSpacing, i, j, same ? at_test.first : widest(q[i] - q[j]).first});
     }
 }
 
@@ -383,13 +388,17 @@ ExactSolution certify_incumbent(const Model& m, const Instance& inst,
   std::vector<Decision> no_bounds;
   for (const Decision& d : dec)
     if (d.kind != Decision::kColumnBound) no_bounds.push_back(d);
-  // The exact point xq of decisions d (margin 0 or the margin): out, when it passes the checker.
-  auto accept = [&](const std::vector<Decision>& d, const std::vector<Q>& xq) {
-    std::vector<Q> xs(m.n), ys(m.n);
+  // The targets X = m + a - b of an exact LP point xq.
+  auto targets = [&](const std::vector<Q>& xq, std::vector<Q>* xs, std::vector<Q>* ys) {
+    xs->resize(m.n);
+    ys->resize(m.n);
     for (int i = 0; i < m.n; ++i) {
-      xs[i] = Q(m.anchor[i].x) + xq[col_a(i, 0)] - xq[col_b(i, 0)];
-      ys[i] = Q(m.anchor[i].y) + xq[col_a(i, 1)] - xq[col_b(i, 1)];
+      (*xs)[i] = Q(m.anchor[i].x) + xq[col_a(i, 0)] - xq[col_b(i, 0)];
+      (*ys)[i] = Q(m.anchor[i].y) + xq[col_a(i, 1)] - xq[col_b(i, 1)];
     }
+  };
+  // Exact targets xs, ys of decisions d (margin 0 or the margin): out, when they pass the checker.
+  auto accept = [&](const std::vector<Decision>& d, std::vector<Q> xs, std::vector<Q> ys) {
     if (!exact_violation(inst, xs, ys, static_cast<int>(m.facets.size())).empty()) return false;
     out.feasible = true;
     // Doubles a user can take: each exact point rounded into F (exactly and by lib's contains),
@@ -424,9 +433,10 @@ ExactSolution certify_incumbent(const Model& m, const Instance& inst,
     const LpResult lr = solve_lp(p, &warm, tight);
     out.lp_iterations += lr.iterations;
     if (lr.status != LpStatus::kOptimal) continue;
-    std::vector<Q> xq;
+    std::vector<Q> xq, xs, ys;
     if (!exact_basic_solution(build_lp<Q>(m, dec, Q(margin)), lr.basis, &xq)) continue;
-    if (accept(dec, xq)) return out;
+    targets(xq, &xs, &ys);
+    if (accept(dec, std::move(xs), std::move(ys))) return out;
   }
   // 4. The LP of the decisions without the search's column bounds, margin 0, solved exactly
   //    (exact_lp.h, esolver, at most 5 s a round): on rigid formations no basis of the
@@ -435,13 +445,12 @@ ExactSolution certify_incumbent(const Model& m, const Instance& inst,
   //    closer than the spacing, the incumbent's choice there joins the decisions (a few rounds).
   std::vector<Decision> ex = no_bounds;
   for (int round = 0; round < 8; ++round) {
-    std::vector<Q> xq;
+    std::vector<Q> xq, xs, ys;
     if (!solve_exact_lp(build_lp<Q>(m, ex), &xq, 5.0)) break;
-    if (accept(ex, xq)) return out;
+    targets(xq, &xs, &ys);
     std::vector<Vec2> p(m.n);
-    for (int i = 0; i < m.n; ++i)
-      p[i] = {nearest_double(Q(m.anchor[i].x) + xq[col_a(i, 0)] - xq[col_b(i, 0)]),
-              nearest_double(Q(m.anchor[i].y) + xq[col_a(i, 1)] - xq[col_b(i, 1)])};
+    for (int i = 0; i < m.n; ++i) p[i] = {nearest_double(xs[i]), nearest_double(ys[i])};
+    if (accept(ex, std::move(xs), std::move(ys))) return out;
     const size_t before = ex.size();
     complete_decisions(m, q, p, near, &ex);
     if (ex.size() == before) break;

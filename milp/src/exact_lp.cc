@@ -1,12 +1,12 @@
 #include "exact_lp.h"
 
-#include <unistd.h>  // rmdir
-
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
 #include <string>
+
+#include "formbench/lib/scratch_dir.h"
 
 namespace formbench::milp::detail {
 
@@ -110,11 +110,9 @@ bool read_solution(std::istream& in, int cols, std::vector<mpq_class>* x) {
 
 bool solve_exact_lp(const LpData<mpq_class>& lp, std::vector<mpq_class>* x, double time_limit_s) {
   if (lp.empty) return false;
-  char dir_template[] = "/tmp/formbench_exact_XXXXXX";
-  const char* dir = mkdtemp(dir_template);
-  if (!dir) return false;
-  const std::string lp_file = std::string(dir) + "/lp.lp", sol = std::string(dir) + "/lp.sol",
-                    log = std::string(dir) + "/log.txt";
+  const ScratchDir dir("formbench_exact_");
+  if (!dir.ok()) return false;
+  const std::string lp_file = dir.file("lp.lp"), sol = dir.file("lp.sol");
   bool ok = false;
   {
     std::ofstream f(lp_file);
@@ -123,13 +121,11 @@ bool solve_exact_lp(const LpData<mpq_class>& lp, std::vector<mpq_class>* x, doub
   if (ok) {
     std::ostringstream cmd;
     cmd << "timeout -s KILL " << static_cast<long>(time_limit_s + 1) << " esolver -L -O " << sol
-        << " " << lp_file << " > " << log << " 2>&1";
+        << " " << lp_file << " > " << dir.file("log.txt") << " 2>&1";
     const int rc = std::system(cmd.str().c_str());
     std::ifstream in(sol);
     ok = rc == 0 && in && read_solution(in, lp.cols, x);
   }
-  for (const std::string& f : {lp_file, sol, log}) std::remove(f.c_str());
-  rmdir(dir);
   return ok;
 }
 

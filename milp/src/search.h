@@ -64,9 +64,12 @@ class Clock {
 // The children's bound rises of one branching candidate (a robot's region split, a pair's
 // spacing split) over the nodes where its children were solved, per unit of its violation.
 struct Pseudocost {
+  struct Child {
+    double rise_sum = 0;  // sum of (bound rise / violation) over its feasible solves
+    int feasible = 0, infeasible = 0;
+  };
   int observations = 0;
-  std::vector<double> rise_sum;  // per child: sum of (bound rise / violation), feasible ones
-  std::vector<int> feasible, infeasible;
+  std::vector<Child> child;
 };
 
 struct SearchState {

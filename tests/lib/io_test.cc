@@ -15,6 +15,7 @@
 #include "formbench/lib/instance.h"
 #include "formbench/lib/io.h"
 #include "formbench/lib/limits.h"
+#include "formbench/lib/scratch_dir.h"
 #include "tests/test_util.h"
 
 namespace formbench {
@@ -81,6 +82,25 @@ TEST(WriteFileAtomic, RefusesToReplaceAFifoASymlinkADirectoryOrADevice) {
   EXPECT_TRUE(is_fifo(fifo));
   EXPECT_TRUE(is_symlink(link));
   EXPECT_EQ(read_text(target), "keep");
+}
+
+// A scratch directory is private to its owner (two at once never share one) and goes with
+// everything written into it, a subdirectory included.
+TEST(ScratchDir, IsUniqueAndRemovedWithItsContent) {
+  std::string first, second;
+  {
+    const ScratchDir a("formbench_test_"), b("formbench_test_");
+    ASSERT_TRUE(a.ok() && b.ok());
+    EXPECT_NE(a.path(), b.path());
+    EXPECT_TRUE(std::filesystem::is_directory(a.path()));
+    std::ofstream(a.file("model.lp")) << "x";
+    std::filesystem::create_directory(a.file("sub"));
+    std::ofstream(a.file("sub/log.txt")) << "y";
+    first = a.path();
+    second = b.path();
+  }
+  EXPECT_FALSE(std::filesystem::exists(first));
+  EXPECT_FALSE(std::filesystem::exists(second));
 }
 
 TEST(ReadInputFile, RefusesDevicesFifosAndFilesAboveTheCap) {

@@ -76,6 +76,17 @@ TEST(SearchParts, EveryPartAloneGivesTheSameCertifiedOptimum) {
   }
 }
 
+// Solves inst with s and the reference's targets as the debug solution: certified, the
+// reference's optimum, no node containing it cut off. Returns the result.
+FormationResult expect_same_optimum(const Instance& inst, Settings s, const FormationResult& ref) {
+  s.debug_solution = ref.targets;
+  const FormationResult r = closest_balanced_formation(inst, s);
+  expect_certified(inst, r);
+  EXPECT_NEAR(r.objective, ref.objective, 1e-7);
+  EXPECT_EQ(r.debug_violations, 0) << r.debug_message;
+  return r;
+}
+
 // Strong branching (region and spacing candidates, estimated-subtree score, children solved
 // from the parent's factored basis) changes the tree, never the certified optimum; with a
 // known optimum loaded, no node containing it is cut off.
@@ -90,11 +101,7 @@ TEST(SearchParts, StrongBranchingGivesTheSameCertifiedOptimum) {
     for (double k : {4.0, 8.0}) {
       Settings s = default_settings();
       s.strong_branching_candidates = k;
-      s.debug_solution = ref.targets;
-      const FormationResult r = closest_balanced_formation(inst, s);
-      expect_certified(inst, r);
-      EXPECT_NEAR(r.objective, ref.objective, 1e-7);
-      EXPECT_EQ(r.debug_violations, 0) << r.debug_message;
+      expect_same_optimum(inst, s, ref);
     }
   }
 }
@@ -115,12 +122,7 @@ TEST(SearchParts, ReliabilityBranchingGivesTheSameCertifiedOptimum) {
       for (double k : {1.0, 4.0}) {
         Settings s = default_settings();
         s.branching_reliability = k;
-        s.debug_solution = ref.targets;
-        const FormationResult r = closest_balanced_formation(inst, s);
-        expect_certified(inst, r);
-        EXPECT_NEAR(r.objective, ref.objective, 1e-7);
-        EXPECT_EQ(r.debug_violations, 0) << r.debug_message;
-        changed += r.nodes != ref.nodes;
+        changed += expect_same_optimum(inst, s, ref).nodes != ref.nodes;
       }
     }
   EXPECT_GE(changed, 3);
