@@ -38,9 +38,10 @@ class FaceSearch {
   // parent_factor: the parent's factored basis (children start from it without refactoring).
   bool dfs(std::vector<Decision>& dec, const Basis& parent, int parent_rows,
            const BasisFactor* parent_factor) {
-    // At most half the time limit: deep in the tree of N = 200 a face LP costs ~10 ms (the
-    // basis grows with the depth), and a search that finds nothing must leave the lattice start
-    // and the tree their time (rect N = 200 seeds 3, 17: 9.6 s of 10, no formation at all).
+    // At most half the time limit: at N = 200 its LPs average 10-15 ms (rect seed 7: 519 in
+    // 5.6 s; seed 3: 630 in 9.6 s; presumably the rows it accumulates with depth, not profiled),
+    // and a search that finds nothing must leave the lattice start and the tree their time
+    // (rect N = 200 seeds 3, 17: 9.6 s of 10, no formation at all).
     if (stats.nodes >= budget_ || st_.clock.elapsed() > 0.5 * st_.s.time_limit_s) return false;
     ++stats.nodes;
     LpResult lp;
