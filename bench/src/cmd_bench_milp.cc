@@ -359,6 +359,7 @@ std::string table_row(const nlohmann::json& row, const std::vector<std::string>&
 
 struct BenchOptions {
   std::string ns = "3,5,10,15,20", shapes = "rect,star", csv, solvers = "formbench,cbc";
+  std::string instances_dir;  // when given, every instance is written there as JSON
   int instances = 20;
   std::uint64_t seed = 1;
   double time_limit = 60;
@@ -380,6 +381,12 @@ void csv_row(std::ostream& csv, const std::string& cls, int n, std::uint64_t see
   csv.flush();
 }
 
+// DIR/<class>_N<n>_seed<seed>.json: the instance of one benchmark row, for `formbench optimal`.
+std::string instance_path(const std::string& dir, const std::string& cls, int n,
+                          std::uint64_t seed) {
+  return fmt::format("{}/{}_N{}_seed{}.json", dir, cls, n, seed);
+}
+
 // Solves every class x N x instance with every solver; prints the text table as it goes.
 void run_cells(const BenchOptions& o, const std::vector<InstanceClass>& classes,
                const std::vector<int>& ns, const std::vector<std::string>& solvers,
@@ -396,6 +403,9 @@ void run_cells(const BenchOptions& o, const std::vector<InstanceClass>& classes,
         const std::uint64_t seed = o.seed + static_cast<std::uint64_t>(k);
         std::string env;
         const Instance inst = make_instance(cls, n, seed, &env);
+        if (!o.instances_dir.empty())
+          write_file_atomic(instance_path(o.instances_dir, cls.name, n, seed),
+                            instance_to_json(inst).dump(2) + "\n");
         for (const std::string& s : solvers) {
           Outcome r = s == "formbench" ? solve_formbench(inst, settings)
                       : s == "cbc"     ? solve_cbc(inst, ref_limit)
@@ -443,6 +453,8 @@ int run_bench_milp(const BenchOptions& o) {
           "option --reference-time-limit must lie in (0, 1e6]");
   check_solvers_available(solvers);
   if (!o.csv.empty()) check_output_path(o.csv);
+  if (!o.instances_dir.empty())
+    check_output_path(instance_path(o.instances_dir, classes.front().name, ns.front(), o.seed));
   // Every solve is streamed into the CSV's temporary file as it finishes (lib's atomic writer
   // renames it into place at the end).
   nlohmann::json rows = nlohmann::json::array();
@@ -490,6 +502,9 @@ void add_bench_milp_command(CLI::App& app, Action* action) {
                   "Per-solve limit of CBC and HiGHS, seconds");
   cmd->add_option("--csv", o->csv, "Write every solve to this CSV file");
   cmd->add_flag("--skip-cbc", o->skip_cbc, "Drop cbc from --solvers");
+  cmd->add_option("--instances-dir", o->instances_dir,
+                  "Write every instance to DIR/<class>_N<n>_seed<seed>.json (an existing "
+                  "directory), to rerun one with `formbench optimal --instance`");
   // formbench's own settings, as optimal has them (--time-limit is the one above), so that a
   // part of the search can be switched off for a whole benchmark (e.g. --symmetry 0).
   for (const milp::OptionInfo& info : milp::settings_table())

@@ -182,5 +182,37 @@ TEST(BenchMilpCli, ThreeSolversSideBySideWithCsv) {
   EXPECT_NE(t.out.find("| star | 3 | 1 | 1/1 |"), std::string::npos) << t.out;
 }
 
+TEST(BenchMilpCli, WrittenInstancesRerunWithOptimal) {
+  // --instances-dir writes each row's instance; `formbench optimal` on the file finds the
+  // objective the benchmark's CSV reports (the same instance, read back from JSON).
+  const std::string dir = temp_dir();
+  const auto r = run_formbench(
+      "bench-milp --n 4 --instances 2 --seed 3 --shapes rect,E1 "
+      "--solvers formbench --time-limit 20 --instances-dir '" +
+      dir + "' --csv '" + dir + "/all.csv'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::stringstream csv(read_text(dir + "/all.csv"));
+  std::string line;
+  std::getline(csv, line);  // header
+  int rows = 0;
+  while (std::getline(csv, line)) {
+    std::vector<std::string> f;
+    std::stringstream ls(line);
+    for (std::string x; std::getline(ls, x, ',');) f.push_back(x);
+    ASSERT_EQ(f.size(), 11u) << line;
+    ASSERT_EQ(f[5], "optimal") << line;
+    const std::string file = dir + "/" + f[0] + "_N" + f[1] + "_seed" + f[2] + ".json";
+    const auto o = run_formbench("optimal --instance '" + file + "' --format json");
+    ASSERT_EQ(o.exit_code, 0) << o.err;
+    const nlohmann::json j = nlohmann::json::parse(o.out);
+    EXPECT_EQ(j["status"], "optimal") << file;
+    EXPECT_NEAR(j["objective"].get<double>(), std::stod(f[6]), 1e-9) << file;
+    ++rows;
+  }
+  EXPECT_EQ(rows, 4);
+  expect_refused("bench-milp --n 3 --instances 1 --instances-dir /nonexistent/dir",
+                 "cannot write file");
+}
+
 }  // namespace
 }  // namespace formbench
