@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <initializer_list>
 #include <utility>
 #include <vector>
 
@@ -106,11 +107,50 @@ struct Decision {
 inline int col_a(int i, int c) { return 4 * i + 2 * c; }
 inline int col_b(int i, int c) { return 4 * i + 2 * c + 1; }
 
+// Sparse rows in one array (row r is entries [start[r], start[r + 1])): a node LP is built for
+// every LP solve and every safe bound, and a vector per row was a malloc per row (scene N = 15:
+// 10 % of the run in malloc and free).
+template <class T>
+class SparseRows {
+ public:
+  using Entry = std::pair<int, T>;
+  struct Row {
+    const Entry *b, *e;
+    const Entry* begin() const { return b; }
+    const Entry* end() const { return e; }
+    size_t size() const { return static_cast<size_t>(e - b); }
+    bool empty() const { return b == e; }
+  };
+  size_t size() const { return start_.size() - 1; }
+  Row operator[](size_t r) const {
+    return {entries_.data() + start_[r], entries_.data() + start_[r + 1]};
+  }
+  void push_back(std::initializer_list<Entry> row) {
+    entries_.insert(entries_.end(), row.begin(), row.end());
+    start_.push_back(entries_.size());
+  }
+  void push_back(const std::vector<Entry>& row) {
+    entries_.insert(entries_.end(), row.begin(), row.end());
+    start_.push_back(entries_.size());
+  }
+  // A row entry by entry: add() its entries, then end_row().
+  void add(int c, T v) { entries_.emplace_back(c, std::move(v)); }
+  void end_row() { start_.push_back(entries_.size()); }
+  void reserve(size_t rows, size_t entries) {
+    start_.reserve(rows + 1);
+    entries_.reserve(entries);
+  }
+
+ private:
+  std::vector<Entry> entries_;
+  std::vector<size_t> start_{0};
+};
+
 template <class T>
 struct LpData {
   int cols = 0;
   std::vector<T> col_lo, col_hi;
-  std::vector<std::vector<std::pair<int, T>>> rows;  // sparse rows
+  SparseRows<T> rows;
   std::vector<T> row_lo, row_hi;
   std::vector<bool> row_lo_inf, row_hi_inf;
   std::vector<T> col_cost;  // objective coefficient of every column (1 unless Model::lambda)
@@ -118,24 +158,31 @@ struct LpData {
   bool empty = false;       // some X interval is empty: the node is infeasible by its bounds
 };
 
-// Edge e of a convex counter-clockwise ring as the row  nx X + ny Y >= h  of robot i.
+// Edge e of a convex counter-clockwise ring as  nx X + ny Y >= h  (norm1 = |nx| + |ny|).
 template <class T>
-void add_edge_row(const Ring& ring, size_t e, int i, const Model& m, T margin, LpData<T>* lp) {
-  const size_t k = ring.size();
-  {
-    const Vec2 p = ring[e], q = ring[(e + 1) % k];
-    // Inside is to the left: -(qy-py) X + (qx-px) Y >= -(qy-py) px + (qx-px) py.
-    const T nx = -(T(q.y) - T(p.y)), ny = T(q.x) - T(p.x);
-    const T h = nx * T(p.x) + ny * T(p.y);
-    const T norm1 = T(nx < 0 ? T(-nx) : nx) + T(ny < 0 ? T(-ny) : ny);
-    std::vector<std::pair<int, T>> row = {
-        {col_a(i, 0), nx}, {col_b(i, 0), -nx}, {col_a(i, 1), ny}, {col_b(i, 1), -ny}};
-    lp->rows.push_back(std::move(row));
-    lp->row_lo.push_back(h + margin * norm1 - nx * T(m.anchor[i].x) - ny * T(m.anchor[i].y));
-    lp->row_hi.push_back(T(0));
-    lp->row_lo_inf.push_back(false);
-    lp->row_hi_inf.push_back(true);
-  }
+struct EdgeRow {
+  T nx, ny, h, norm1;
+};
+
+template <class T>
+EdgeRow<T> edge_row(const Ring& ring, size_t e) {
+  const Vec2 p = ring[e], q = ring[(e + 1) % ring.size()];
+  // Inside is to the left: -(qy-py) X + (qx-px) Y >= -(qy-py) px + (qx-px) py.
+  const T nx = -(T(q.y) - T(p.y)), ny = T(q.x) - T(p.x);
+  const T h = nx * T(p.x) + ny * T(p.y);
+  const T norm1 = T(nx < 0 ? T(-nx) : nx) + T(ny < 0 ? T(-ny) : ny);
+  return {nx, ny, h, norm1};
+}
+
+// The edge as a row of robot i.
+template <class T>
+void add_edge_row(const EdgeRow<T>& r, int i, const Model& m, T margin, LpData<T>* lp) {
+  lp->rows.push_back(
+      {{col_a(i, 0), r.nx}, {col_b(i, 0), -r.nx}, {col_a(i, 1), r.ny}, {col_b(i, 1), -r.ny}});
+  lp->row_lo.push_back(r.h + margin * r.norm1 - r.nx * T(m.anchor[i].x) - r.ny * T(m.anchor[i].y));
+  lp->row_hi.push_back(T(0));
+  lp->row_lo_inf.push_back(false);
+  lp->row_hi_inf.push_back(true);
 }
 
 // Slanted edges of a convex counter-clockwise ring as rows  nx X + ny Y >= h.
@@ -144,7 +191,7 @@ void add_ring_rows(const Ring& ring, int i, const Model& m, T margin, LpData<T>*
   for (size_t e = 0; e < ring.size(); ++e) {
     const Vec2 p = ring[e], q = ring[(e + 1) % ring.size()];
     if (p.x == q.x || p.y == q.y) continue;
-    add_edge_row(ring, e, i, m, margin, lp);
+    add_edge_row(edge_row<T>(ring, e), i, m, margin, lp);
   }
 }
 
@@ -155,6 +202,17 @@ template <class T>
 LpData<T> build_lp(const Model& m, const std::vector<Decision>& decisions, T margin = T(0)) {
   LpData<T> lp;
   lp.cols = 4 * m.n;
+  {
+    size_t cut_entries = 0;
+    for (const ClusterCut& cut : m.cluster_cuts) cut_entries += 4 * cut.robots.size();
+    const size_t rows =
+        2 + m.order_rows.size() + m.hull_cuts.size() + m.cluster_cuts.size() + 2 * decisions.size();
+    lp.rows.reserve(rows, 4 * m.n + 4 * rows + cut_entries);
+    lp.row_lo.reserve(rows);
+    lp.row_hi.reserve(rows);
+    lp.row_lo_inf.reserve(rows);
+    lp.row_hi_inf.reserve(rows);
+  }
   // X intervals per robot and coordinate.
   std::vector<T> lo(2 * m.n), hi(2 * m.n);
   for (int i = 0; i < m.n; ++i) {
@@ -229,14 +287,13 @@ LpData<T> build_lp(const Model& m, const std::vector<Decision>& decisions, T mar
       }
   // Centroid rows: sum_i (a - b) = N c - sum_i m.
   for (int c = 0; c < (m.centroid_rows ? 2 : 0); ++c) {
-    std::vector<std::pair<int, T>> row;
     T rhs = T(m.n) * T(c == 0 ? m.com.x : m.com.y);
     for (int i = 0; i < m.n; ++i) {
-      row.push_back({col_a(i, c), T(1)});
-      row.push_back({col_b(i, c), T(-1)});
+      lp.rows.add(col_a(i, c), T(1));
+      lp.rows.add(col_b(i, c), T(-1));
       rhs -= T(c == 0 ? m.anchor[i].x : m.anchor[i].y);
     }
-    lp.rows.push_back(std::move(row));
+    lp.rows.end_row();
     lp.row_lo.push_back(rhs);
     lp.row_hi.push_back(rhs);
     lp.row_lo_inf.push_back(false);
@@ -256,18 +313,30 @@ LpData<T> build_lp(const Model& m, const std::vector<Decision>& decisions, T mar
     lp.row_lo_inf.push_back(false);
     lp.row_hi_inf.push_back(true);
   }
-  for (const auto& [i, e] : m.hull_cuts) add_edge_row(m.hull, e, i, m, T(0), &lp);
+  {
+    // Each hull edge's row data once (the cuts of all robots share them).
+    std::vector<EdgeRow<T>> hull_rows;
+    std::vector<char> have(m.hull.size(), 0);
+    std::vector<size_t> at(m.hull.size(), 0);
+    for (const auto& [i, e] : m.hull_cuts) {
+      if (!have[e]) {
+        have[e] = 1;
+        at[e] = hull_rows.size();
+        hull_rows.push_back(edge_row<T>(m.hull, e));
+      }
+      add_edge_row(hull_rows[at[e]], i, m, T(0), &lp);
+    }
+  }
   for (const ClusterCut& cut : m.cluster_cuts) {
     // sum_i (1 - l) a + (1 + l) b >= rhs - sum_i (|p - m| - l m), per coordinate, with the
     // coefficients of the cluster's objective (1 -+ l rounded to double, as there).
-    std::vector<std::pair<int, T>> row;
     T rhs(cut.rhs);
     for (int i : cut.robots)
       for (int c = 0; c < 2; ++c) {
         const double ld = c == 0 ? cut.lambda.x : cut.lambda.y;
         const T l(ld);
-        row.push_back({col_a(i, c), T(1.0 - ld)});
-        row.push_back({col_b(i, c), T(1.0 + ld)});
+        lp.rows.add(col_a(i, c), T(1.0 - ld));
+        lp.rows.add(col_b(i, c), T(1.0 + ld));
         const T pc(c == 0 ? m.start[i].x : m.start[i].y),
             mc(c == 0 ? m.anchor[i].x : m.anchor[i].y);
         const T dev = pc - mc;
@@ -276,7 +345,7 @@ LpData<T> build_lp(const Model& m, const std::vector<Decision>& decisions, T mar
     // The exact re-solve (margin > 0) drops the cut by far more than the margin: it is no
     // constraint of the formation, and tight it would leave no room for the margin.
     if (margin > T(0)) rhs -= T(1e-7);
-    lp.rows.push_back(std::move(row));
+    lp.rows.end_row();
     lp.row_lo.push_back(rhs);
     lp.row_hi.push_back(T(0));
     lp.row_lo_inf.push_back(false);
@@ -312,21 +381,20 @@ LpData<T> build_lp(const Model& m, const std::vector<Decision>& decisions, T mar
     // Spacing: n . (q_i - q_j) >= s, margin scaled by |n|_1 so it is a distance.
     const Vec2 nd = m.facets[d.k];
     const T nx(nd.x), ny(nd.y);
-    std::vector<std::pair<int, T>> row;
     if (nd.x != 0) {
-      row.push_back({col_a(d.i, 0), nx});
-      row.push_back({col_b(d.i, 0), T(-nx)});
-      row.push_back({col_a(d.j, 0), T(-nx)});
-      row.push_back({col_b(d.j, 0), nx});
+      lp.rows.add(col_a(d.i, 0), nx);
+      lp.rows.add(col_b(d.i, 0), T(-nx));
+      lp.rows.add(col_a(d.j, 0), T(-nx));
+      lp.rows.add(col_b(d.j, 0), nx);
     }
     if (nd.y != 0) {
-      row.push_back({col_a(d.i, 1), ny});
-      row.push_back({col_b(d.i, 1), T(-ny)});
-      row.push_back({col_a(d.j, 1), T(-ny)});
-      row.push_back({col_b(d.j, 1), ny});
+      lp.rows.add(col_a(d.i, 1), ny);
+      lp.rows.add(col_b(d.i, 1), T(-ny));
+      lp.rows.add(col_a(d.j, 1), T(-ny));
+      lp.rows.add(col_b(d.j, 1), ny);
     }
     const T norm1 = T(nx < 0 ? T(-nx) : nx) + T(ny < 0 ? T(-ny) : ny);
-    lp.rows.push_back(std::move(row));
+    lp.rows.end_row();
     lp.row_lo.push_back(T(m.spacing) + margin * norm1 -
                         nx * (T(m.anchor[d.i].x) - T(m.anchor[d.j].x)) -
                         ny * (T(m.anchor[d.i].y) - T(m.anchor[d.j].y)));

@@ -13,8 +13,8 @@ LpProblem to_problem(const LpData<double>& d) {
   a.cols = d.cols;
   // Rows to columns: count, offsets, fill (rows in increasing order within each column).
   a.start.assign(d.cols + 1, 0);
-  for (const auto& row : d.rows)
-    for (const auto& entry : row) ++a.start[entry.first + 1];
+  for (int r = 0; r < rows; ++r)
+    for (const auto& entry : d.rows[r]) ++a.start[entry.first + 1];
   for (int c = 0; c < d.cols; ++c) a.start[c + 1] += a.start[c];
   a.index.resize(a.start[d.cols]);
   a.value.resize(a.start[d.cols]);
