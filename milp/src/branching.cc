@@ -37,12 +37,27 @@ double region_violation(const Region& r, Vec2 q) {
   double v =
       std::max({r.box.min.x - q.x, q.x - r.box.max.x, r.box.min.y - q.y, q.y - r.box.max.y, 0.0});
   const size_t k = r.ring.size();
+  const bool cached = r.edge_length.size() == k;
   for (size_t e = 0; e < k; ++e) {
     const Vec2 a = r.ring[e], b = r.ring[(e + 1) % k];
     const Vec2 ed = b - a;
-    const double len = norm(ed);
+    const double len = cached ? r.edge_length[e] : norm(ed);
     if (len == 0) continue;
     v = std::max(v, -cross(ed, q - a) / len);
+  }
+  return v;
+}
+
+double least_region_violation(const std::vector<Region>& regions, Vec2 q, double tol) {
+  double v = HUGE_VAL;
+  for (const Region& r : regions) {
+    // region_violation is at least the box's: a region whose box alone is no closer cannot
+    // lower v (a 20,000-vertex star has thousands of pieces, each tested for every robot).
+    const double box =
+        std::max({r.box.min.x - q.x, q.x - r.box.max.x, r.box.min.y - q.y, q.y - r.box.max.y, 0.0});
+    if (box >= v) continue;
+    v = std::min(v, region_violation(r, q));
+    if (v <= tol) break;  // inside F: the amount is not used
   }
   return v;
 }
@@ -70,15 +85,13 @@ namespace {
 Branching region_branching(const Model& m, const std::vector<Vec2>& q, int i, bool outer_fixed,
                            const char* hole_fixed, double tol) {
   Branching b;
-  double v = HUGE_VAL;
-  for (const Region& r : m.regions) v = std::min(v, region_violation(r, q[i]));
+  const double v = least_region_violation(m.regions, q[i], tol);
   if (!(v > tol)) return b;
   b.amount = v;
   b.kind = Decision::kRegion;
   b.i = i;
   if (m.outer_pieces.empty()) return b;
-  double vo = HUGE_VAL;
-  for (const Region& r : m.outer_pieces) vo = std::min(vo, region_violation(r, q[i]));
+  const double vo = least_region_violation(m.outer_pieces, q[i], tol);
   if (vo > tol && !outer_fixed) {
     b.kind = Decision::kOuter;
     return b;
@@ -196,9 +209,13 @@ std::vector<Branching> candidates(const Model& m, const std::vector<Decision>& d
 
 std::vector<ChildLp> solve_children(SearchState& st, const std::vector<Decision>& base,
                                     const OpenNode& node, const Branching& b,
-                                    const BasisFactor* factor) {
+                                    const BasisFactor* factor, bool* stopped) {
   std::vector<ChildLp> out;
   for (const Decision& c : children_of(st.model, b)) {
+    if (stopped && st.out_of_time()) {
+      *stopped = true;
+      return out;
+    }
     ChildLp ch;
     ch.decision = c;
     std::vector<Decision> cdec = base;
@@ -301,7 +318,7 @@ BranchChoice choose_branching(SearchState& st, const std::vector<Decision>& base
   const BasisFactor* factor = factor_node(st.model, base, node.basis, st.s.lp, &f) ? &f : nullptr;
   const size_t limit = static_cast<size_t>(st.s.strong_branching_candidates);
   if (limit <= 1) {
-    best.children = solve_children(st, base, node, first, factor);
+    best.children = solve_children(st, base, node, first, factor, &best.stopped);
     return best;
   }
   const int reliable = static_cast<int>(st.s.branching_reliability);
@@ -315,7 +332,8 @@ BranchChoice choose_branching(SearchState& st, const std::vector<Decision>& base
         best.children.clear();  // solved below
       }
     } else {
-      std::vector<ChildLp> ch = solve_children(st, base, node, b, factor);
+      std::vector<ChildLp> ch = solve_children(st, base, node, b, factor, &best.stopped);
+      if (best.stopped) return best;
       if (reliable > 0) record(st, node, b, ch);
       cost = estimated_subtrees(st, node, ch);
       if (cost < best_cost) {
@@ -327,7 +345,8 @@ BranchChoice choose_branching(SearchState& st, const std::vector<Decision>& base
     if (cost == 0) break;  // every child closes
   }
   if (best.children.empty()) {
-    best.children = solve_children(st, base, node, best.b, factor);
+    best.children = solve_children(st, base, node, best.b, factor, &best.stopped);
+    if (best.stopped) return best;
     if (reliable > 0) record(st, node, best.b, best.children);
   }
   return best;

@@ -16,6 +16,9 @@ namespace formbench::milp::detail {
 double region_violation(const Region& r, Vec2 q);
 
 // Whether the formation q satisfies decision d within tol.
+// The least region_violation of q over regions; at most tol means only "q is in one of them"
+// (the scan stops at the first such region).
+double least_region_violation(const std::vector<Region>& regions, Vec2 q, double tol);
 bool decision_holds(const Model& m, const Decision& d, const std::vector<Vec2>& q, double tol);
 
 // The violation the branch-and-bound branches on (i < 0: none).
@@ -51,6 +54,7 @@ struct ChildLp {
 
 // The children of branching b at the open node (decisions base: the node's path plus its
 // bound tightenings), each LP solved (from the node's factored basis when factor is given).
+// Out of time before the last child: *stopped (when given) is set and the list is partial.
 std::vector<ChildLp> solve_children(SearchState& st, const std::vector<Decision>& base,
                                     const OpenNode& node, const Branching& b,
                                     const BasisFactor* factor = nullptr);
@@ -71,9 +75,12 @@ double estimated_subtrees(const SearchState& st, const OpenNode& node,
 // R > 0 a candidate whose children were solved at R nodes is scored from its pseudocosts
 // (SearchState::pseudocosts: per child the mean bound rise per unit of violation, times its
 // violation now) without solving them; every solved candidate adds to its pseudocosts.
+// stopped: the time ran out while a candidate's children were solved (a region split of a
+// footprint with thousands of convex pieces has thousands); the node is not branched then.
 struct BranchChoice {
   Branching b;
   std::vector<ChildLp> children;
+  bool stopped = false;
 };
 BranchChoice choose_branching(SearchState& st, const std::vector<Decision>& base,
                               const OpenNode& node, const std::vector<Vec2>& q,

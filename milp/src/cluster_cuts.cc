@@ -165,9 +165,7 @@ std::vector<std::vector<int>> clusters(const Model& m, const std::vector<Vec2>& 
   for (int i : order) {
     if (seen[i]) continue;
     if (adj[i].empty()) {
-      double outside = HUGE_VAL;
-      for (const Region& r : m.regions) outside = std::min(outside, region_violation(r, q[i]));
-      if (outside > tol) out.push_back({i});
+      if (least_region_violation(m.regions, q[i], tol) > tol) out.push_back({i});
       seen[i] = 1;
       continue;
     }

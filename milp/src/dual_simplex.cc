@@ -1,6 +1,8 @@
 #include "formbench/milp/dual_simplex.h"
 
 #include <cmath>
+#include <new>
+#include <vector>
 
 namespace formbench::milp {
 
@@ -13,6 +15,33 @@ Basis extend_basis(const Basis& basis, int num_cols, int old_rows, int new_rows)
 }
 
 namespace {
+
+// Storage for one dense matrix, taken from a per-thread pool of buffers that only grow and
+// given back on destruction (nested solves take distinct buffers).
+class ScratchMatrix {
+ public:
+  ScratchMatrix() {
+    std::vector<std::vector<double>>& p = pool();
+    if (!p.empty()) {
+      buf_ = std::move(p.back());
+      p.pop_back();
+    }
+  }
+  ~ScratchMatrix() { pool().push_back(std::move(buf_)); }
+  ScratchMatrix(const ScratchMatrix&) = delete;
+  ScratchMatrix& operator=(const ScratchMatrix&) = delete;
+  double* data(size_t size) {
+    if (buf_.size() < size) buf_.resize(size);
+    return buf_.data();
+  }
+
+ private:
+  static std::vector<std::vector<double>>& pool() {
+    thread_local std::vector<std::vector<double>> p;
+    return p;
+  }
+  std::vector<double> buf_;
+};
 
 // The working state of one solve. Variables j < n are columns; j >= n is row j-n's logical,
 // whose column in [A | -I] is -e_{j-n}, so that [A | -I] (x, s) = 0.
@@ -75,13 +104,16 @@ class Solver {
           return res;
         }
         since_refactor = 0;
+        duals_fresh_ = false;
       }
-      compute_duals();
+      // install() left the duals of the installed basis (most solves end in their first pass).
+      if (!duals_fresh_) compute_duals();
+      duals_fresh_ = false;
       if (!fix_dual_infeasibilities()) {
         res.status = LpStatus::kNumericalTrouble;
         return res;
       }
-      compute_primal();
+      compute_primal();  // after the flips: the statuses are final for this pass
       // Leaving row: largest infeasibility relative to the dual steepest-edge weight
       // ||e_p^T B^-1||^2, computed exactly (the basis is tiny).
       int leave = -1;
@@ -189,6 +221,7 @@ class Solver {
         res.status = LpStatus::kNumericalTrouble;
         return res;
       }
+      primal_fresh_ = false;
       status_[leaving_var] = sigma > 0 ? VarStatus::kAtLower : VarStatus::kAtUpper;
       status_[enter] = VarStatus::kBasic;
       head_[leave] = enter;
@@ -277,7 +310,8 @@ class Solver {
   bool install_extended(const Basis& b, const BasisFactor& f) {
     if (!set_statuses(b)) return false;
     const int m0 = f.rows;
-    binv_.setZero(m_, m_);
+    seat_binv();
+    binv_.setZero();
     binv_.topLeftCorner(m0, m0) = f.binv;
     // Row t's entries on the old basic variables (logicals have none), times B^-1.
     for (int q = 0; q < m0; ++q) {
@@ -306,10 +340,8 @@ class Solver {
   // logical of row t, z_t = A[t, S] z_S - b_t. Only the k x k block is factored (k is the
   // number of tight rows, usually far below m), and B^-1 is assembled from its inverse.
   bool factor() {
-    if (m_ == 0) {
-      binv_.resize(0, 0);
-      return true;
-    }
+    seat_binv();
+    if (m_ == 0) return true;
     sp_.clear();
     r1_.clear();
     logical_basic_.assign(m_, 0);
@@ -323,7 +355,7 @@ class Solver {
       if (!logical_basic_[t]) r1_.push_back(t);
     const int k = static_cast<int>(sp_.size());
     if (static_cast<int>(r1_.size()) != k) return false;
-    binv_.setZero(m_, m_);
+    binv_.setZero();
     if (k > 0) {
       r1_pos_.assign(m_, -1);
       for (int q = 0; q < k; ++q) r1_pos_[r1_[q]] = q;
@@ -354,9 +386,10 @@ class Solver {
   }
 
   void compute_duals() {
-    Eigen::VectorXd cb(m_);
-    for (int r = 0; r < m_; ++r) cb[r] = cost_[head_[r]];
-    y_ = binv_.transpose() * cb;
+    duals_fresh_ = true;
+    cb_.resize(m_);
+    for (int r = 0; r < m_; ++r) cb_[r] = cost_[head_[r]];
+    y_.noalias() = binv_.transpose() * cb_;
     d_.assign(n_ + m_, 0.0);
     for (int j = 0; j < n_ + m_; ++j)
       if (status_[j] != VarStatus::kBasic) d_[j] = cost_[j] - column_dot(y_, j);
@@ -379,7 +412,9 @@ class Solver {
   }
 
   void compute_primal() {
-    Eigen::VectorXd r = Eigen::VectorXd::Zero(m_);
+    primal_fresh_ = true;
+    Eigen::VectorXd& r = rhs_;
+    r.setZero(m_);
     for (int j = 0; j < n_ + m_; ++j) {
       if (status_[j] == VarStatus::kBasic) continue;
       const double v = value(j);
@@ -391,11 +426,12 @@ class Solver {
         r[j - n_] += v;
       }
     }
-    xb_ = binv_ * r;
+    xb_.noalias() = binv_ * r;
   }
 
   void finish(LpResult* res) {
-    compute_primal();
+    // The loop's last pass computed x_B for the final statuses (no pivot or flip since).
+    if (!primal_fresh_) compute_primal();
     res->x.resize(n_);
     for (int j = 0; j < n_; ++j) res->x[j] = status_[j] == VarStatus::kBasic ? 0.0 : value(j);
     for (int r = 0; r < m_; ++r)
@@ -414,10 +450,22 @@ class Solver {
   Eigen::VectorXd cost_;
   Basis status_;
   std::vector<int> head_;
-  Eigen::MatrixXd binv_;
+  // B^-1 (m x m, column-major) on storage taken from a per-thread pool for the solve and
+  // returned after: node LPs are solved thousands of times a second, and an m x m matrix
+  // allocated and freed per solve made glibc trim and regrow its heap (scene N = 20 seed 15,
+  // E5: a quarter of the run in the kernel's page faults once the smaller allocations were gone).
+  ScratchMatrix storage_;
+  Eigen::Map<Eigen::MatrixXd> binv_{nullptr, 0, 0};
+  void seat_binv() {
+    new (&binv_) Eigen::Map<Eigen::MatrixXd>(storage_.data(static_cast<size_t>(m_) * m_), m_, m_);
+  }
   Eigen::VectorXd y_, xb_;
+  Eigen::VectorXd cb_, rhs_;  // compute_duals' c_B, compute_primal's right-hand side
   std::vector<double> d_, alpha_;
-  std::vector<char> stuck_;   // fixed basic variables no pivot can remove
+  std::vector<char> stuck_;  // fixed basic variables no pivot can remove
+  // y_ and d_ are those of the current basis and statuses (set by compute_duals, cleared by a
+  // pivot or a refactor); x_B likewise (compute_primal; a pivot clears it).
+  bool duals_fresh_ = false, primal_fresh_ = false;
   std::vector<int> sp_, r1_;  // factor(): positions of basic columns, rows of nonbasic logicals
   std::vector<char> logical_basic_;
   std::vector<int> r1_pos_;  // factor(): position of a row in r1_, -1 if none

@@ -147,7 +147,7 @@ Model make_model(const Instance& inst, int k_facets) {
   m.bbox = inst.footprint.bounding_box();
   if (inst.footprint.is_rectangle_union()) {
     for (const Rect& r : inst.footprint.rectangles())
-      m.regions.push_back({Box{{r.xmin, r.ymin}, {r.xmax, r.ymax}}, {}});
+      m.regions.push_back({Box{{r.xmin, r.ymin}, {r.xmax, r.ymax}}, {}, {}});
   } else {
     for (const Ring& piece : inst.footprint.convex_decomposition()) {
       Box b{piece[0], piece[0]};
@@ -157,7 +157,7 @@ Model make_model(const Instance& inst, int k_facets) {
         b.max.x = std::max(b.max.x, v.x);
         b.max.y = std::max(b.max.y, v.y);
       }
-      m.regions.push_back({b, piece});
+      m.regions.push_back(with_edge_lengths({b, piece, {}}));
     }
     if (!inst.footprint.holes().empty()) {
       for (const Ring& piece : Footprint(inst.footprint.outer()).convex_decomposition()) {
@@ -166,7 +166,7 @@ Model make_model(const Instance& inst, int k_facets) {
           b.min = {std::min(b.min.x, v.x), std::min(b.min.y, v.y)};
           b.max = {std::max(b.max.x, v.x), std::max(b.max.y, v.y)};
         }
-        m.outer_pieces.push_back({b, piece});
+        m.outer_pieces.push_back(with_edge_lengths({b, piece, {}}));
       }
       for (const Ring& hole : inst.footprint.holes())
         for (const Ring& piece : Footprint(hole).convex_decomposition())

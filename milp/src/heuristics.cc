@@ -114,9 +114,7 @@ bool guided_pass(SearchState& st, const std::vector<Vec2>& g, const Basis& root_
     const size_t before = dec.size();
     for (int i = 0; i < m.n; ++i) {
       if (fixed[i]) continue;
-      double v = HUGE_VAL;
-      for (const Region& r : m.regions) v = std::min(v, region_violation(r, q[i]));
-      if (!(v > tol)) continue;
+      if (!(least_region_violation(m.regions, q[i], tol) > tol)) continue;
       const int k = roomiest_region(m, g[i], 1e-7);
       if (k < 0) return false;
       dec.push_back({Decision::kRegion, i, -1, k});

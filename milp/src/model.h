@@ -18,7 +18,20 @@ namespace formbench::milp::detail {
 struct Region {
   Box box;
   Ring ring;  // empty for a rectangle of a rectangle union
+  // |ring[e + 1] - ring[e]| per edge (with_edge_lengths; region_violation computes it when
+  // empty): every node tests every robot against every region.
+  std::vector<double> edge_length;
 };
+
+// r with its edge lengths filled in.
+inline Region with_edge_lengths(Region r) {
+  r.edge_length.clear();
+  for (size_t e = 0; e < r.ring.size(); ++e) {
+    const Vec2 d = r.ring[(e + 1) % r.ring.size()] - r.ring[e];
+    r.edge_length.push_back(std::hypot(d.x, d.y));
+  }
+  return r;
+}
 
 // Q_hi,c >= Q_lo,c (c: 0 x, 1 y): a symmetry-breaking order of two interchangeable robots
 // (symmetry.h).
@@ -314,17 +327,20 @@ LpData<T> build_lp(const Model& m, const std::vector<Decision>& decisions, T mar
     lp.row_hi_inf.push_back(true);
   }
   {
-    // Each hull edge's row data once (the cuts of all robots share them).
-    std::vector<EdgeRow<T>> hull_rows;
-    std::vector<char> have(m.hull.size(), 0);
-    std::vector<size_t> at(m.hull.size(), 0);
+    // Each hull edge's row data once (the cuts of the robots share a few edges); a scan of
+    // the edges seen, so the cost is the cuts', not the hull's (a 20,000-vertex star's hull).
+    std::vector<std::pair<int, EdgeRow<T>>> seen;
     for (const auto& [i, e] : m.hull_cuts) {
-      if (!have[e]) {
-        have[e] = 1;
-        at[e] = hull_rows.size();
-        hull_rows.push_back(edge_row<T>(m.hull, e));
+      size_t k = 0;
+      while (k < seen.size() && seen[k].first != e) ++k;
+      if (k == seen.size()) {
+        if (seen.size() >= 16) {
+          add_edge_row(edge_row<T>(m.hull, e), i, m, T(0), &lp);
+          continue;
+        }
+        seen.emplace_back(e, edge_row<T>(m.hull, e));
       }
-      add_edge_row(hull_rows[at[e]], i, m, T(0), &lp);
+      add_edge_row(seen[k].second, i, m, T(0), &lp);
     }
   }
   for (const ClusterCut& cut : m.cluster_cuts) {

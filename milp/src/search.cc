@@ -52,8 +52,8 @@ class BranchAndBound {
   LpStatus solve_root(LpResult* lp, int* rows);
   bool admit(long id, const std::vector<Decision>& dec, LpResult& lp, LpStatus status, int rows);
   // Branches on the open node id (taken out of st_.open); children are queued, the best one
-  // is the dive's next node.
-  void branch(long id, const std::vector<Decision>& dec, const OpenNode& node);
+  // is the dive's next node. False when the time ran out first (nothing is queued).
+  bool branch(long id, const std::vector<Decision>& dec, const OpenNode& node);
   // The result of a search that stopped with status stop and open-node bound bound.
   FormationResult finish(SolveStatus stop, double bound);
   // The guided dive from the root towards a new incumbent (Settings::guided_dive).
@@ -111,13 +111,14 @@ bool BranchAndBound::admit(long id, const std::vector<Decision>& dec, LpResult& 
   return true;
 }
 
-void BranchAndBound::branch(long id, const std::vector<Decision>& dec, const OpenNode& node) {
+bool BranchAndBound::branch(long id, const std::vector<Decision>& dec, const OpenNode& node) {
   const std::vector<Vec2> q = targets_of(st_.model, node.x);
   const Branching first = find_violation(st_.model, dec, q, st_.s.feasibility_tolerance);
   const std::vector<Decision> tightened = reduced_cost_tightening(st_, dec, node);
   std::vector<Decision> base = dec;
   base.insert(base.end(), tightened.begin(), tightened.end());
   BranchChoice choice = choose_branching(st_, base, node, q, first);
+  if (choice.stopped) return false;
   long best_child = -1;
   for (ChildLp& c : choice.children) {
     std::vector<Decision> own = {c.decision};
@@ -135,6 +136,7 @@ void BranchAndBound::branch(long id, const std::vector<Decision>& dec, const Ope
     queue_.push(on.bound, cid);
   }
   queue_.set_dive(best_child);
+  return true;
 }
 
 LpStatus BranchAndBound::solve_root(LpResult* lp, int* rows) {
@@ -213,8 +215,12 @@ FormationResult BranchAndBound::run() {
       stop = st_.out_of_time() ? SolveStatus::kTimeLimit : SolveStatus::kNodeLimit;
       break;
     }
-    const std::unique_ptr<OpenNode> node = std::move(st_.open[id]);
-    branch(id, dec, *node);
+    std::unique_ptr<OpenNode> node = std::move(st_.open[id]);
+    if (!branch(id, dec, *node)) {
+      st_.open[id] = std::move(node);  // still open: its bound counts below
+      stop = SolveStatus::kTimeLimit;
+      break;
+    }
   }
   double bound = st_.incumbent.value;
   for (const auto& on : st_.open)
