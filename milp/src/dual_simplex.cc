@@ -226,10 +226,13 @@ class Solver {
       status_[enter] = VarStatus::kBasic;
       head_[leave] = enter;
       // B^-1 <- B^-1 - (aq - e_leave) prow with prow = row leave / piv: a rank-one update,
-      // column by column (B^-1 is column-major).
+      // column by column (B^-1 is column-major), skipping the columns where prow is zero (the
+      // row of a basic logical has entries only in the k columns of the tight rows and its own;
+      // the skipped entries would change by exactly 0, so the result is the same to the bit).
       prow_ = binv_.row(leave) / piv;
       aq_[leave] -= 1.0;
-      binv_.noalias() -= aq_ * prow_;
+      for (int c = 0; c < m_; ++c)
+        if (prow_[c] != 0.0) binv_.col(c) -= prow_[c] * aq_;
       ++since_refactor;
     }
   }
@@ -311,8 +314,9 @@ class Solver {
     if (!set_statuses(b)) return false;
     const int m0 = f.rows;
     seat_binv();
-    binv_.setZero();
     binv_.topLeftCorner(m0, m0) = f.binv;
+    binv_.topRightCorner(m0, m_ - m0).setZero();
+    binv_.bottomRows(m_ - m0).setZero();
     // Row t's entries on the old basic variables (logicals have none), times B^-1.
     for (int q = 0; q < m0; ++q) {
       const int v = head_[q];
@@ -355,7 +359,10 @@ class Solver {
       if (!logical_basic_[t]) r1_.push_back(t);
     const int k = static_cast<int>(sp_.size());
     if (static_cast<int>(r1_.size()) != k) return false;
-    binv_.setZero();
+    // Columns of rows whose logical is nonbasic (r1_) are written whole below; the others are
+    // zero but for the basic logicals' -1.
+    for (int c = 0; c < m_; ++c)
+      if (logical_basic_[c]) binv_.col(c).setZero();
     if (k > 0) {
       r1_pos_.assign(m_, -1);
       for (int q = 0; q < k; ++q) r1_pos_[r1_[q]] = q;
