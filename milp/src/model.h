@@ -121,8 +121,8 @@ inline int col_a(int i, int c) { return 4 * i + 2 * c; }
 inline int col_b(int i, int c) { return 4 * i + 2 * c + 1; }
 
 // Sparse rows in one array (row r is entries [start[r], start[r + 1])): a node LP is built for
-// every LP solve and every safe bound, and a vector per row was a malloc per row (scene N = 15:
-// 10 % of the run in malloc and free).
+// every LP solve and every safe bound, and a vector per row was a malloc per row (malloc and
+// free were 10 % of a scene N = 15 run).
 template <class T>
 class SparseRows {
  public:
