@@ -15,6 +15,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 
 namespace formbench::milp::detail {
 
@@ -72,7 +74,16 @@ class Interval {
     const double bb = s - a;
     const double e = (a - (s - bb)) + (b - bb);  // TwoSum: a + b = s + e exactly
     if (!std::isfinite(s) || tiny(s)) return undecided(true) ? -HUGE_VAL : s;
-    return e < 0 ? std::nextafter(s, -HUGE_VAL) : s;
+    return e < 0 ? next_down(s) : s;
+  }
+  // std::nextafter(v, -HUGE_VAL) for finite nonzero v, on the bits (the libm call was 2 % of a
+  // search's instructions): the next double below v.
+  static double next_down(double v) {
+    std::uint64_t u;
+    std::memcpy(&u, &v, sizeof u);
+    u = v > 0 ? u - 1 : u + 1;
+    std::memcpy(&v, &u, sizeof u);
+    return v;
   }
   // Lower bound of min over x in [xl, xu] of d x (xl, xu enclosures of the box's ends).
   static double min_product(const Interval& d, const Interval& xl, const Interval& xu) {
@@ -97,7 +108,7 @@ class Interval {
     if (!std::isfinite(p) || tiny(p) || (p == 0 && a != 0 && b != 0))
       return undecided(true) ? -HUGE_VAL : p;
     const double e = std::fma(a, b, -p);  // a b = p + e exactly
-    return e < 0 ? std::nextafter(p, -HUGE_VAL) : p;
+    return e < 0 ? next_down(p) : p;
   }
   static double mul_up(double a, double b) { return -mul_down(-a, b); }
 

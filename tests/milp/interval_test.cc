@@ -6,7 +6,9 @@
 #include <gmpxx.h>
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <random>
+#include <vector>
 
 #include "formbench/lib/scene.h"
 #include "formbench/milp/instances.h"
@@ -45,6 +47,27 @@ TEST(Interval, OperationsEncloseTheExactResult) {
   const Interval exact = Interval(0.5) + Interval(0.25) * Interval(4.0);
   EXPECT_EQ(exact.lo(), 1.5);
   EXPECT_EQ(exact.hi(), 1.5);
+}
+
+TEST(Interval, NextDownIsNextafterTowardMinusInfinity) {
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(-2, 2);
+  std::uniform_int_distribution<int> e(-1070, 1020);
+  std::vector<double> v = {1.0,
+                           -1.0,
+                           0.5,
+                           -0.5,
+                           std::numeric_limits<double>::max(),
+                           -std::numeric_limits<double>::max(),
+                           std::numeric_limits<double>::min(),
+                           -std::numeric_limits<double>::min(),
+                           std::numeric_limits<double>::denorm_min(),
+                           -std::numeric_limits<double>::denorm_min()};
+  for (int t = 0; t < 100000; ++t) v.push_back(std::ldexp(u(rng), e(rng)));
+  for (double x : v) {
+    if (x == 0) continue;
+    EXPECT_EQ(Interval::next_down(x), std::nextafter(x, -HUGE_VAL)) << x;
+  }
 }
 
 TEST(Interval, UndecidableComparisonsAndOverflowAreFlagged) {
