@@ -1,6 +1,7 @@
 #include "formbench/milp/dual_simplex.h"
 
 #include <cmath>
+#include <memory>
 #include <new>
 #include <vector>
 
@@ -16,31 +17,41 @@ Basis extend_basis(const Basis& basis, int num_cols, int old_rows, int new_rows)
 
 namespace {
 
-// Storage for one dense matrix, taken from a per-thread pool of buffers that only grow and
-// given back on destruction (nested solves take distinct buffers).
-class ScratchMatrix {
+// The buffers of one solve that keep their capacity from solve to solve: B^-1's storage and
+// the per-variable vectors. Node LPs are solved thousands of times a second, and an m x m
+// matrix allocated and freed per solve made glibc trim and regrow its heap (scene N = 20 seed
+// 15, E5: a quarter of the run in the kernel's page faults once the smaller allocations were
+// gone). Taken from a per-thread pool for the solve and given back after (nested solves take
+// distinct ones); each keeps the largest LP's size its thread has solved.
+struct Workspace {
+  std::vector<double> binv, lo, hi, d, alpha;
+  Basis status;
+  std::vector<int> head, sp, r1, r1_pos;
+  std::vector<char> stuck, logical_basic;
+};
+
+class PooledWorkspace {
  public:
-  ScratchMatrix() {
-    std::vector<std::vector<double>>& p = pool();
-    if (!p.empty()) {
-      buf_ = std::move(p.back());
+  PooledWorkspace() {
+    std::vector<std::unique_ptr<Workspace>>& p = pool();
+    if (p.empty()) {
+      w_ = std::make_unique<Workspace>();
+    } else {
+      w_ = std::move(p.back());
       p.pop_back();
     }
   }
-  ~ScratchMatrix() { pool().push_back(std::move(buf_)); }
-  ScratchMatrix(const ScratchMatrix&) = delete;
-  ScratchMatrix& operator=(const ScratchMatrix&) = delete;
-  double* data(size_t size) {
-    if (buf_.size() < size) buf_.resize(size);
-    return buf_.data();
-  }
+  ~PooledWorkspace() { pool().push_back(std::move(w_)); }
+  PooledWorkspace(const PooledWorkspace&) = delete;
+  PooledWorkspace& operator=(const PooledWorkspace&) = delete;
+  Workspace& get() { return *w_; }
 
  private:
-  static std::vector<std::vector<double>>& pool() {
-    thread_local std::vector<std::vector<double>> p;
+  static std::vector<std::unique_ptr<Workspace>>& pool() {
+    thread_local std::vector<std::unique_ptr<Workspace>> p;
     return p;
   }
-  std::vector<double> buf_;
+  std::unique_ptr<Workspace> w_;
 };
 
 // The working state of one solve. Variables j < n are columns; j >= n is row j-n's logical,
@@ -450,32 +461,34 @@ class Solver {
 
   const LpProblem& p_;
   const LpSettings& s_;
+  PooledWorkspace pooled_;
+  Workspace& w_ = pooled_.get();
   SparseColumns own_;                    // A by columns when the problem is dense
   const SparseColumns* cols_ = nullptr;  // A by columns
   int m_ = 0, n_ = 0;
-  std::vector<double> lo_, hi_;
+  std::vector<double>&lo_ = w_.lo, &hi_ = w_.hi;
   Eigen::VectorXd cost_;
-  Basis status_;
-  std::vector<int> head_;
-  // B^-1 (m x m, column-major) on storage taken from a per-thread pool for the solve and
-  // returned after: node LPs are solved thousands of times a second, and an m x m matrix
-  // allocated and freed per solve made glibc trim and regrow its heap (scene N = 20 seed 15,
-  // E5: a quarter of the run in the kernel's page faults once the smaller allocations were gone).
-  ScratchMatrix storage_;
+  Basis& status_ = w_.status;
+  std::vector<int>& head_ = w_.head;
+  // B^-1 (m x m, column-major) on the workspace's storage.
   Eigen::Map<Eigen::MatrixXd> binv_{nullptr, 0, 0};
   void seat_binv() {
-    new (&binv_) Eigen::Map<Eigen::MatrixXd>(storage_.data(static_cast<size_t>(m_) * m_), m_, m_);
+    const size_t size = static_cast<size_t>(m_) * m_;
+    if (w_.binv.size() < size) w_.binv.resize(size);
+    new (&binv_) Eigen::Map<Eigen::MatrixXd>(w_.binv.data(), m_, m_);
   }
   Eigen::VectorXd y_, xb_;
   Eigen::VectorXd cb_, rhs_;  // compute_duals' c_B, compute_primal's right-hand side
-  std::vector<double> d_, alpha_;
-  std::vector<char> stuck_;  // fixed basic variables no pivot can remove
+  std::vector<double>&d_ = w_.d, &alpha_ = w_.alpha;
+  std::vector<char>& stuck_ = w_.stuck;  // fixed basic variables no pivot can remove
   // y_ and d_ are those of the current basis and statuses (set by compute_duals, cleared by a
   // pivot or a refactor); x_B likewise (compute_primal; a pivot clears it).
   bool duals_fresh_ = false, primal_fresh_ = false;
-  std::vector<int> sp_, r1_;  // factor(): positions of basic columns, rows of nonbasic logicals
-  std::vector<char> logical_basic_;
-  std::vector<int> r1_pos_;  // factor(): position of a row in r1_, -1 if none
+  // factor(): positions of basic columns, rows of nonbasic logicals, the basic logicals' rows,
+  // and the position of a row in r1_ (-1 if none).
+  std::vector<int>&sp_ = w_.sp, &r1_ = w_.r1;
+  std::vector<char>& logical_basic_ = w_.logical_basic;
+  std::vector<int>& r1_pos_ = w_.r1_pos;
   Eigen::MatrixXd a11_, inv11_, as_, m21_;
   Eigen::VectorXd rho_, aq_;
   Eigen::RowVectorXd prow_;
