@@ -15,10 +15,11 @@ namespace formbench::milp::detail {
 // How far q lies outside region r (0 inside): box sides and slanted edges, in metres.
 double region_violation(const Region& r, Vec2 q);
 
-// Whether the formation q satisfies decision d within tol.
 // The least region_violation of q over regions; at most tol means only "q is in one of them"
 // (the scan stops at the first such region).
 double least_region_violation(const std::vector<Region>& regions, Vec2 q, double tol);
+
+// Whether the formation q satisfies decision d within tol.
 bool decision_holds(const Model& m, const Decision& d, const std::vector<Vec2>& q, double tol);
 
 // The violation the branch-and-bound branches on (i < 0: none).
