@@ -31,11 +31,13 @@ double pair_violation(const Model& m, Vec2 qi, Vec2 qj) {
 Branching region_branching(const Model& m, const std::vector<Vec2>& q, int i, bool outer_fixed,
                            const char* hole_fixed, double tol);
 
-}  // namespace
+// How far q lies outside box b (0 inside).
+double box_violation(const Box& b, Vec2 q) {
+  return std::max({b.min.x - q.x, q.x - b.max.x, b.min.y - q.y, q.y - b.max.y, 0.0});
+}
 
-double region_violation(const Region& r, Vec2 q) {
-  double v =
-      std::max({r.box.min.x - q.x, q.x - r.box.max.x, r.box.min.y - q.y, q.y - r.box.max.y, 0.0});
+// The larger of v (r's box violation) and how far q lies outside r's ring edges.
+double ring_violation(const Region& r, Vec2 q, double v) {
   const size_t k = r.ring.size();
   const bool cached = r.edge_length.size() == k;
   for (size_t e = 0; e < k; ++e) {
@@ -48,15 +50,20 @@ double region_violation(const Region& r, Vec2 q) {
   return v;
 }
 
+}  // namespace
+
+double region_violation(const Region& r, Vec2 q) {
+  return ring_violation(r, q, box_violation(r.box, q));
+}
+
 double least_region_violation(const std::vector<Region>& regions, Vec2 q, double tol) {
   double v = HUGE_VAL;
   for (const Region& r : regions) {
     // region_violation is at least the box's: a region whose box alone is no closer cannot
     // lower v (a 20,000-vertex star has thousands of pieces, each tested for every robot).
-    const double box =
-        std::max({r.box.min.x - q.x, q.x - r.box.max.x, r.box.min.y - q.y, q.y - r.box.max.y, 0.0});
+    const double box = box_violation(r.box, q);
     if (box >= v) continue;
-    v = std::min(v, region_violation(r, q));
+    v = std::min(v, ring_violation(r, q, box));
     if (v <= tol) break;  // inside F: the amount is not used
   }
   return v;

@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <initializer_list>
 #include <numeric>
 
 #include "formbench/lib/instance.h"
@@ -87,6 +88,23 @@ FormationResult expect_same_optimum(const Instance& inst, Settings s, const Form
   return r;
 }
 
+// ref solved with the setting at `base`, then expect_same_optimum for each of `values`; returns
+// how many of those trees differ from ref's in node count.
+int expect_same_optimum_for(const Instance& inst, double Settings::*setting, double base,
+                            std::initializer_list<double> values) {
+  Settings plain = default_settings();
+  plain.*setting = base;
+  const FormationResult ref = closest_balanced_formation(inst, plain);
+  expect_certified(inst, ref);
+  int changed = 0;
+  for (double k : values) {
+    Settings s = default_settings();
+    s.*setting = k;
+    changed += expect_same_optimum(inst, s, ref).nodes != ref.nodes;
+  }
+  return changed;
+}
+
 // Strong branching (region and spacing candidates, estimated-subtree score, children solved
 // from the parent's factored basis) changes the tree, never the certified optimum; with a
 // known optimum loaded, no node containing it is cut off.
@@ -94,15 +112,7 @@ TEST(SearchParts, StrongBranchingGivesTheSameCertifiedOptimum) {
   for (int e = 1; e <= 5; ++e) {
     SCOPED_TRACE("E" + std::to_string(e));
     const Instance inst = e_scene(static_cast<Env>(e), 7, static_cast<unsigned>(e));
-    Settings plain = default_settings();
-    plain.strong_branching_candidates = 1;
-    const FormationResult ref = closest_balanced_formation(inst, plain);
-    expect_certified(inst, ref);
-    for (double k : {4.0, 8.0}) {
-      Settings s = default_settings();
-      s.strong_branching_candidates = k;
-      expect_same_optimum(inst, s, ref);
-    }
+    expect_same_optimum_for(inst, &Settings::strong_branching_candidates, 1, {4.0, 8.0});
   }
 }
 
@@ -115,15 +125,7 @@ TEST(SearchParts, ReliabilityBranchingGivesTheSameCertifiedOptimum) {
     for (unsigned seed : {2u, 3u}) {
       SCOPED_TRACE("E" + std::to_string(e) + " seed " + std::to_string(seed));
       const Instance inst = e_scene(static_cast<Env>(e), 12, seed);
-      Settings always = default_settings();
-      always.branching_reliability = 0;
-      const FormationResult ref = closest_balanced_formation(inst, always);
-      expect_certified(inst, ref);
-      for (double k : {1.0, 4.0}) {
-        Settings s = default_settings();
-        s.branching_reliability = k;
-        changed += expect_same_optimum(inst, s, ref).nodes != ref.nodes;
-      }
+      changed += expect_same_optimum_for(inst, &Settings::branching_reliability, 0, {1.0, 4.0});
     }
   EXPECT_GE(changed, 3);
 }
