@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <queue>
+#include <tuple>
 
 #include "branching.h"
 #include "exact.h"
@@ -198,6 +200,54 @@ double cluster_value(const Model& m, const std::vector<int>& robots, Vec2 lambda
   return v;
 }
 
+// z_C(lambda) and the cheapest placement found, per cluster and lambda: the rounds meet the
+// same clusters at the same duals again (the duals rarely move), and the search is the cost.
+class ClusterBounds {
+ public:
+  struct Entry {
+    double z = -HUGE_VAL;
+    std::vector<Vec2> best;
+  };
+  ClusterBounds(SearchState& st, long node_limit, ClusterCutStats* stats)
+      : st_(st), node_limit_(node_limit), stats_(stats) {}
+  const Entry& get(const std::vector<int>& robots, Vec2 lambda) {
+    auto [it, fresh] = cache_.try_emplace({robots, lambda.x, lambda.y});
+    if (fresh)
+      it->second.z = cluster_bound(
+          st_.model, robots, lambda, node_limit_, st_.s.lp, [this] { return st_.out_of_time(); },
+          &stats_->lps, &it->second.best);
+    return it->second;
+  }
+
+ private:
+  SearchState& st_;
+  long node_limit_;
+  ClusterCutStats* stats_;
+  std::map<std::tuple<std::vector<int>, double, double>, Entry> cache_;
+};
+
+// The row of cluster c at the centroid duals when the LP point x violates it, else the row at
+// half of them: at the duals a move along the centroid shift costs nothing (its unit cost is the
+// dual), so a cluster of robots that start close together (rect, star) spreads for free along
+// the shift and its row is no cut; at half the duals every move costs, and the row is the
+// spreading's cost that the shift does not pay for (rect N = 100: 14 -> 16 of 20 proven). Any
+// lambda gives a valid row. *guide: the cluster's cheapest placement at the duals. Returns false
+// when neither row is violated.
+bool violated_row(ClusterBounds& zc, const Model& m, const std::vector<int>& c, Vec2 lambda,
+                  const Eigen::VectorXd& x, ClusterCut* cut, std::vector<Vec2>* guide) {
+  auto violated = [&](Vec2 lam, double z) {
+    return z > cluster_value(m, c, lam, x) + 1e-7 * (1 + std::fabs(z));
+  };
+  const ClusterBounds::Entry& at = zc.get(c, lambda);
+  *guide = at.best;
+  *cut = {c, lambda, at.z};
+  if (violated(lambda, at.z)) return true;
+  if (lambda.x == 0 && lambda.y == 0) return false;
+  const Vec2 half = lambda * 0.5;
+  *cut = {c, half, zc.get(c, half).z};
+  return violated(half, cut->rhs);
+}
+
 }  // namespace
 
 LpStatus add_cluster_cuts(SearchState& st, LpResult* lp, int* rows, long node_limit,
@@ -208,6 +258,7 @@ LpStatus add_cluster_cuts(SearchState& st, LpResult* lp, int* rows, long node_li
   std::vector<Vec2> placed(m.n);
   std::vector<char> has(m.n, 0);
   const double root_bound = lp->objective;
+  ClusterBounds zc(st, node_limit, stats);
   for (int round = 0; round < 10 && !st.out_of_time(); ++round) {
     if (lp->row_dual.size() < 2) break;
     const Vec2 lambda{lp->row_dual[0], lp->row_dual[1]};  // the centroid rows come first
@@ -215,28 +266,16 @@ LpStatus add_cluster_cuts(SearchState& st, LpResult* lp, int* rows, long node_li
     int added = 0;
     for (const std::vector<int>& c : clusters(m, q, st.s.feasibility_tolerance, 8)) {
       if (st.out_of_time()) break;
-      // The row at the centroid duals; when the LP point meets it, the row at half of them. At
-      // the duals, moving a robot along the centroid shift costs nothing (its unit cost is the
-      // dual), so a cluster of robots that start close together (rect, star) spreads for free
-      // along the shift and its row is no cut; at half the duals every move costs, and the row
-      // is the spreading's cost that the shift does not pay for (rect N = 100: 14 -> 16 of 20
-      // proven). Any lambda gives a valid row.
-      const bool zero = lambda.x == 0 && lambda.y == 0;
-      for (int t = 0; t < (zero ? 1 : 2); ++t) {
-        const Vec2 lam = t == 0 ? lambda : lambda * 0.5;
-        std::vector<Vec2> best;  // the guide: the placements at the duals
-        const double z = cluster_bound(
-            m, c, lam, node_limit, st.s.lp, [&st] { return st.out_of_time(); }, &stats->lps,
-            t == 0 ? &best : nullptr);
-        for (size_t k = 0; k < best.size(); ++k) {
-          placed[c[k]] = best[k];
-          has[c[k]] = 1;
-        }
-        if (z > cluster_value(m, c, lam, lp->x) + 1e-7 * (1 + std::fabs(z))) {
-          m.cluster_cuts.push_back({c, lam, z});
-          ++added;
-          break;
-        }
+      ClusterCut cut;
+      std::vector<Vec2> best;  // the guide: the placements at the duals
+      const bool violated = violated_row(zc, m, c, lambda, lp->x, &cut, &best);
+      for (size_t k = 0; k < best.size(); ++k) {
+        placed[c[k]] = best[k];
+        has[c[k]] = 1;
+      }
+      if (violated) {
+        m.cluster_cuts.push_back(std::move(cut));
+        ++added;
       }
     }
     ++stats->rounds;
