@@ -208,24 +208,11 @@ void add_ring_rows(const Ring& ring, int i, const Model& m, T margin, LpData<T>*
   }
 }
 
-// The LP of a node: the relaxation (bounding box, centroid rows) plus the node's
-// decisions, in order, so a parent's rows are a prefix of its children's. margin tightens every
-// decision (boxes shrink, spacing grows) for the exact repair; 0 otherwise.
+// Column bounds, costs and the constant offset: each X boxed to F's bounding box, then to
+// the boxes of the node's region decisions (shrunk by margin), then the column-bound decisions.
 template <class T>
-LpData<T> build_lp(const Model& m, const std::vector<Decision>& decisions, T margin = T(0)) {
-  LpData<T> lp;
-  lp.cols = 4 * m.n;
-  {
-    size_t cut_entries = 0;
-    for (const ClusterCut& cut : m.cluster_cuts) cut_entries += 4 * cut.robots.size();
-    const size_t rows =
-        2 + m.order_rows.size() + m.hull_cuts.size() + m.cluster_cuts.size() + 2 * decisions.size();
-    lp.rows.reserve(rows, 4 * m.n + 4 * rows + cut_entries);
-    lp.row_lo.reserve(rows);
-    lp.row_hi.reserve(rows);
-    lp.row_lo_inf.reserve(rows);
-    lp.row_hi_inf.reserve(rows);
-  }
+void add_columns(const Model& m, const std::vector<Decision>& decisions, T margin, LpData<T>* out) {
+  LpData<T>& lp = *out;
   // X intervals per robot and coordinate.
   std::vector<T> lo(2 * m.n), hi(2 * m.n);
   for (int i = 0; i < m.n; ++i) {
@@ -298,6 +285,12 @@ LpData<T> build_lp(const Model& m, const std::vector<Decision>& decisions, T mar
         lp.empty = true;
         lp.col_lo[c] = lp.col_hi[c];
       }
+}
+
+// Centroid rows (when the model has them) and order rows (symmetry.h).
+template <class T>
+void add_centroid_and_order_rows(const Model& m, LpData<T>* out) {
+  LpData<T>& lp = *out;
   // Centroid rows: sum_i (a - b) = N c - sum_i m.
   for (int c = 0; c < (m.centroid_rows ? 2 : 0); ++c) {
     T rhs = T(m.n) * T(c == 0 ? m.com.x : m.com.y);
@@ -326,23 +319,33 @@ LpData<T> build_lp(const Model& m, const std::vector<Decision>& decisions, T mar
     lp.row_lo_inf.push_back(false);
     lp.row_hi_inf.push_back(true);
   }
-  {
-    // Each hull edge's row data once (the cuts of the robots share a few edges); a scan of
-    // the edges seen, so the cost is the cuts', not the hull's (a 20,000-vertex star's hull).
-    std::vector<std::pair<int, EdgeRow<T>>> seen;
-    for (const auto& [i, e] : m.hull_cuts) {
-      size_t k = 0;
-      while (k < seen.size() && seen[k].first != e) ++k;
-      if (k == seen.size()) {
-        if (seen.size() >= 16) {
-          add_edge_row(edge_row<T>(m.hull, e), i, m, T(0), &lp);
-          continue;
-        }
-        seen.emplace_back(e, edge_row<T>(m.hull, e));
+}
+
+// Hull cuts: q_i on the inner side of hull edge e (cuts.h).
+template <class T>
+void add_hull_rows(const Model& m, LpData<T>* out) {
+  LpData<T>& lp = *out;
+  // Each hull edge's row data once (the cuts of the robots share a few edges); a scan of
+  // the edges seen, so the cost is the cuts', not the hull's (a 20,000-vertex star's hull).
+  std::vector<std::pair<int, EdgeRow<T>>> seen;
+  for (const auto& [i, e] : m.hull_cuts) {
+    size_t k = 0;
+    while (k < seen.size() && seen[k].first != e) ++k;
+    if (k == seen.size()) {
+      if (seen.size() >= 16) {
+        add_edge_row(edge_row<T>(m.hull, e), i, m, T(0), &lp);
+        continue;
       }
-      add_edge_row(seen[k].second, i, m, T(0), &lp);
+      seen.emplace_back(e, edge_row<T>(m.hull, e));
     }
+    add_edge_row(seen[k].second, i, m, T(0), &lp);
   }
+}
+
+// Cluster cuts (cluster_cuts.h); margin > 0 (the exact re-solve) loosens them.
+template <class T>
+void add_cluster_rows(const Model& m, T margin, LpData<T>* out) {
+  LpData<T>& lp = *out;
   for (const ClusterCut& cut : m.cluster_cuts) {
     // sum_i (1 - l) a + (1 + l) b >= rhs - sum_i (|p - m| - l m), per coordinate, with the
     // coefficients of the cluster's objective (1 -+ l rounded to double, as there).
@@ -367,6 +370,14 @@ LpData<T> build_lp(const Model& m, const std::vector<Decision>& decisions, T mar
     lp.row_lo_inf.push_back(false);
     lp.row_hi_inf.push_back(true);
   }
+}
+
+// The rows of the node's decisions, in order: region and outer pieces' slanted edges, hole
+// edges, spacing half-planes (column bounds are add_columns').
+template <class T>
+void add_decision_rows(const Model& m, const std::vector<Decision>& decisions, T margin,
+                       LpData<T>* out) {
+  LpData<T>& lp = *out;
   for (const Decision& d : decisions) {
     if (d.kind == Decision::kColumnBound) continue;
     if (d.kind == Decision::kRegion) {
@@ -418,6 +429,31 @@ LpData<T> build_lp(const Model& m, const std::vector<Decision>& decisions, T mar
     lp.row_lo_inf.push_back(false);
     lp.row_hi_inf.push_back(true);
   }
+}
+
+// The LP of a node: the relaxation (bounding box, centroid rows) plus the node's
+// decisions, in order, so a parent's rows are a prefix of its children's. margin tightens every
+// decision (boxes shrink, spacing grows) for the exact repair; 0 otherwise.
+template <class T>
+LpData<T> build_lp(const Model& m, const std::vector<Decision>& decisions, T margin = T(0)) {
+  LpData<T> lp;
+  lp.cols = 4 * m.n;
+  {
+    size_t cut_entries = 0;
+    for (const ClusterCut& cut : m.cluster_cuts) cut_entries += 4 * cut.robots.size();
+    const size_t rows =
+        2 + m.order_rows.size() + m.hull_cuts.size() + m.cluster_cuts.size() + 2 * decisions.size();
+    lp.rows.reserve(rows, 4 * m.n + 4 * rows + cut_entries);
+    lp.row_lo.reserve(rows);
+    lp.row_hi.reserve(rows);
+    lp.row_lo_inf.reserve(rows);
+    lp.row_hi_inf.reserve(rows);
+  }
+  add_columns(m, decisions, margin, &lp);
+  add_centroid_and_order_rows(m, &lp);
+  add_hull_rows(m, &lp);
+  add_cluster_rows(m, margin, &lp);
+  add_decision_rows(m, decisions, margin, &lp);
   return lp;
 }
 
