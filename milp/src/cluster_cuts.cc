@@ -68,7 +68,7 @@ struct SubNode {
 
 double cluster_bound(const Model& m, const std::vector<int>& robots, Vec2 lambda, long node_limit,
                      const LpSettings& lps, const std::function<bool()>& out_of_time,
-                     long* lp_count, std::vector<Vec2>* best) {
+                     long* lp_count, std::vector<Vec2>* best, double give_up_at, bool* gave_up) {
   const Model sm = cluster_model(m, robots, lambda);
   const double tol = 1e-9;
   double lower = HUGE_VAL, upper = HUGE_VAL;
@@ -115,7 +115,7 @@ double cluster_bound(const Model& m, const std::vector<int>& robots, Vec2 lambda
     admit({}, r, status, rows);
   }
   long used = 1;
-  while (!queue.empty() && !failed && used < node_limit && !out_of_time()) {
+  while (!queue.empty() && !failed && used < node_limit && !out_of_time() && upper > give_up_at) {
     const size_t id = queue.top().second;
     const std::vector<Decision> children = children_of(sm, nodes[id].b);
     // A node is expanded whole or not at all (then its own bound counts, below).
@@ -137,6 +137,7 @@ double cluster_bound(const Model& m, const std::vector<int>& robots, Vec2 lambda
       admit(std::move(cdec), r, status, rows);
     }
   }
+  if (gave_up) *gave_up = upper <= give_up_at;
   if (failed) return -HUGE_VAL;
   while (!queue.empty()) {  // node limit: the open nodes' own bounds
     const SubNode& node = nodes[queue.top().second];
@@ -200,30 +201,32 @@ double cluster_value(const Model& m, const std::vector<int>& robots, Vec2 lambda
   return v;
 }
 
-// z_C(lambda) and the cheapest placement found, per cluster and lambda: the rounds meet the
-// same clusters at the same duals again (the duals rarely move), and the search is the cost.
+// z_C(lambda) through a cache: the rounds meet the same clusters at the same duals again (the
+// duals rarely move), and the search is the cost.
 class ClusterBounds {
  public:
-  struct Entry {
-    double z = -HUGE_VAL;
-    std::vector<Vec2> best;
-  };
-  ClusterBounds(SearchState& st, long node_limit, ClusterCutStats* stats)
-      : st_(st), node_limit_(node_limit), stats_(stats) {}
-  const Entry& get(const std::vector<int>& robots, Vec2 lambda) {
-    auto [it, fresh] = cache_.try_emplace({robots, lambda.x, lambda.y});
-    if (fresh)
-      it->second.z = cluster_bound(
-          st_.model, robots, lambda, node_limit_, st_.s.lp, [this] { return st_.out_of_time(); },
-          &stats_->lps, &it->second.best);
-    return it->second;
+  using Entry = ClusterBoundCache::Entry;
+  ClusterBounds(SearchState& st, long node_limit, ClusterBoundCache* cache, ClusterCutStats* stats)
+      : st_(st), node_limit_(node_limit), cache_(*cache), stats_(stats) {}
+  // give_up_at: the search may stop at a placement of that value or less (then the entry is
+  // not kept: its z is weaker than the budget gives).
+  Entry get(const std::vector<int>& robots, Vec2 lambda, double give_up_at = -HUGE_VAL) {
+    auto [it, fresh] = cache_.entries.try_emplace({robots, lambda.x, lambda.y});
+    if (!fresh) return it->second;
+    bool gave_up = false;
+    it->second.z = cluster_bound(
+        st_.model, robots, lambda, node_limit_, st_.s.lp, [this] { return st_.out_of_time(); },
+        &stats_->lps, &it->second.best, give_up_at, &gave_up);
+    Entry e = it->second;
+    if (gave_up) cache_.entries.erase(it);
+    return e;
   }
 
  private:
   SearchState& st_;
   long node_limit_;
+  ClusterBoundCache& cache_;
   ClusterCutStats* stats_;
-  std::map<std::tuple<std::vector<int>, double, double>, Entry> cache_;
 };
 
 // The row of cluster c at the centroid duals when the LP point x violates it, else the row at
@@ -234,21 +237,74 @@ class ClusterBounds {
 // lambda gives a valid row. *guide: the cluster's cheapest placement at the duals. Returns false
 // when neither row is violated.
 bool violated_row(ClusterBounds& zc, const Model& m, const std::vector<int>& c, Vec2 lambda,
-                  const Eigen::VectorXd& x, ClusterCut* cut, std::vector<Vec2>* guide) {
+                  const Eigen::VectorXd& x, ClusterCut* cut, std::vector<Vec2>* guide,
+                  bool give_up = false) {
   auto violated = [&](Vec2 lam, double z) {
     return z > cluster_value(m, c, lam, x) + 1e-7 * (1 + std::fabs(z));
   };
-  const ClusterBounds::Entry& at = zc.get(c, lambda);
+  const ClusterBounds::Entry at =
+      zc.get(c, lambda, give_up ? cluster_value(m, c, lambda, x) : -HUGE_VAL);
   *guide = at.best;
   *cut = {c, lambda, at.z};
   if (violated(lambda, at.z)) return true;
   if (lambda.x == 0 && lambda.y == 0) return false;
   const Vec2 half = lambda * 0.5;
-  *cut = {c, half, zc.get(c, half).z};
+  *cut = {c, half, zc.get(c, half, give_up ? cluster_value(m, c, half, x) : -HUGE_VAL).z};
   return violated(half, cut->rhs);
 }
 
+// The contact groups of a formation q (see add_formation_cluster_cuts).
+std::vector<std::vector<int>> contact_groups(const Model& m, const std::vector<Vec2>& q,
+                                             size_t max_size) {
+  std::vector<int> comp(m.n, -1);
+  std::vector<std::vector<int>> out;
+  for (int i = 0; i < m.n; ++i) {
+    if (comp[i] >= 0) continue;
+    std::vector<int> g = {i};
+    comp[i] = i;
+    for (size_t h = 0; h < g.size(); ++h)
+      for (int j = 0; j < m.n; ++j)
+        if (comp[j] < 0 && std::max(std::fabs(q[g[h]].x - q[j].x), std::fabs(q[g[h]].y - q[j].y)) <=
+                               m.spacing + 1e-7) {
+          comp[j] = i;
+          g.push_back(j);
+        }
+    std::sort(g.begin(), g.end());
+    if (g.size() >= 2 && g.size() <= max_size) out.push_back(std::move(g));
+  }
+  return out;
+}
+
 }  // namespace
+
+int add_formation_cluster_cuts(SearchState& st, const Eigen::VectorXd& x_formation, Vec2 lambda,
+                               const Eigen::VectorXd& x, long node_limit, size_t max_size,
+                               ClusterBoundCache* cache, ClusterCutStats* stats) {
+  Model& m = st.model;
+  if (node_limit <= 0 || !m.centroid_rows || m.n < 2) return 0;
+  ClusterBounds zc(st, node_limit, cache, stats);
+  int added = 0;
+  for (const std::vector<int>& c : contact_groups(m, targets_of(m, x_formation), max_size)) {
+    if (st.out_of_time()) break;
+    // z_C <= the formation's value at lambda (and at half of it): no row can be violated when
+    // that is no more than x's.
+    const Vec2 half = lambda * 0.5;
+    const double tol = 1e-7 * (1 + std::fabs(cluster_value(m, c, lambda, x)));
+    if (cluster_value(m, c, lambda, x_formation) <= cluster_value(m, c, lambda, x) + tol &&
+        cluster_value(m, c, half, x_formation) <= cluster_value(m, c, half, x) + tol)
+      continue;
+    ClusterCut cut;
+    std::vector<Vec2> best;
+    if (violated_row(zc, m, c, lambda, x, &cut, &best, true)) {
+      m.cluster_cuts.push_back(std::move(cut));
+      ++added;
+    }
+  }
+  stats->cuts += added;
+  return added;
+}
+
+namespace {}  // namespace
 
 LpStatus add_cluster_cuts(SearchState& st, LpResult* lp, int* rows, long node_limit,
                           ClusterCutStats* stats) {
@@ -258,7 +314,8 @@ LpStatus add_cluster_cuts(SearchState& st, LpResult* lp, int* rows, long node_li
   std::vector<Vec2> placed(m.n);
   std::vector<char> has(m.n, 0);
   const double root_bound = lp->objective;
-  ClusterBounds zc(st, node_limit, stats);
+  ClusterBoundCache cache;
+  ClusterBounds zc(st, node_limit, &cache, stats);
   for (int round = 0; round < 10 && !st.out_of_time(); ++round) {
     if (lp->row_dual.size() < 2) break;
     const Vec2 lambda{lp->row_dual[0], lp->row_dual[1]};  // the centroid rows come first

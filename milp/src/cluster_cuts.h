@@ -17,7 +17,10 @@
 // leaves and open nodes, outward rounded, so the rows are exact and the certification holds.
 #pragma once
 
+#include <cmath>
 #include <functional>
+#include <map>
+#include <tuple>
 #include <vector>
 
 #include "search.h"
@@ -41,11 +44,34 @@ struct ClusterCutStats {
 LpStatus add_cluster_cuts(SearchState& st, LpResult* lp, int* rows, long node_limit,
                           ClusterCutStats* stats);
 
+// Rows for the contact groups of a formation (targets_of(x_formation)): robots chained by pairs at
+// most the spacing (plus 1e-7) apart, groups of 2 to max_size robots, each one's row at lambda
+// (else at half of it) appended to st.model.cluster_cuts when the LP point x violates it. The LP
+// point's violated pairs (add_cluster_cuts) do not show which robots a formation has to spread
+// where the duals make moves along the centroid shift free; a formation's groups do. Returns the
+// number of rows appended (after the model's existing cluster rows).
+// z_C(lambda) and the cheapest placement found, per cluster and lambda, kept across calls.
+struct ClusterBoundCache {
+  struct Entry {
+    double z = -HUGE_VAL;
+    std::vector<Vec2> best;
+  };
+  std::map<std::tuple<std::vector<int>, double, double>, Entry> entries;
+};
+
+// Groups whose row cannot be violated are not searched: z_C is at most the formation's own value
+// of the row's left side (x_formation: its LP columns).
+int add_formation_cluster_cuts(SearchState& st, const Eigen::VectorXd& x_formation, Vec2 lambda,
+                               const Eigen::VectorXd& x, long node_limit, size_t max_size,
+                               ClusterBoundCache* cache, ClusterCutStats* stats);
+
 // z_C(lambda) of the robots C of model m (a safe lower bound; -infinity when none is found);
 // *best (when given and one is found): the cluster's cheapest placement, in the order of robots.
-// The search stops at node_limit LPs or when out_of_time() (its bound is still valid then).
+// The search stops at node_limit LPs or when out_of_time() (its bound is still valid then), and
+// once it has a placement of value at most give_up_at (*gave_up: then z_C <= give_up_at anyway).
 double cluster_bound(const Model& m, const std::vector<int>& robots, Vec2 lambda, long node_limit,
                      const LpSettings& lps, const std::function<bool()>& out_of_time,
-                     long* lp_count, std::vector<Vec2>* best = nullptr);
+                     long* lp_count, std::vector<Vec2>* best = nullptr,
+                     double give_up_at = -HUGE_VAL, bool* gave_up = nullptr);
 
 }  // namespace formbench::milp::detail

@@ -57,6 +57,9 @@ const std::vector<OptionInfo>& settings_table() {
       {"cluster-cut-nodes",
        "LPs of each root cluster's search for its Lagrangian cut (0: no cluster cuts), an integer",
        0.0, 1e7, 2000.0, &Settings::cluster_cut_nodes},
+      {"incumbent-cluster-cuts",
+       "1: cluster cuts for the contact groups of every new incumbent (needs cluster cuts), 0: off",
+       0.0, 1.0, 1.0, &Settings::incumbent_cluster_cuts},
       {"feasibility-tolerance", "violation (metres) below which an LP point is accepted", 1e-12,
        1e-4, 1e-9, &Settings::feasibility_tolerance},
   };
@@ -82,9 +85,10 @@ void validate_settings(const Settings& s) {
               s.hull_cuts == std::floor(s.hull_cuts) &&
               s.packing_bound == std::floor(s.packing_bound) &&
               s.lattice_start == std::floor(s.lattice_start) &&
-              s.guided_dive == std::floor(s.guided_dive) && s.symmetry == std::floor(s.symmetry),
+              s.guided_dive == std::floor(s.guided_dive) && s.symmetry == std::floor(s.symmetry) &&
+              s.incumbent_cluster_cuts == std::floor(s.incumbent_cluster_cuts),
           "options --reduced-cost-tightening, --hull-cuts, --packing-bound, --lattice-start, "
-          "--guided-dive and --symmetry must be 0 or 1");
+          "--guided-dive, --symmetry and --incumbent-cluster-cuts must be 0 or 1");
   require(s.spacing_facets == std::floor(s.spacing_facets),
           "option --spacing-facets must be an integer");
 }

@@ -58,11 +58,19 @@ class BranchAndBound {
   FormationResult finish(SolveStatus stop, double bound);
   // The guided dive from the root towards a new incumbent (Settings::guided_dive).
   void improve_incumbent(const char* source);
+  // Cluster rows for the incumbent's contact groups (cluster_cuts.h), at the root's duals; the
+  // root re-solved with them. Before the tree: only the root and the incumbent hold LP data.
+  void incumbent_cluster_cuts();
 
   SearchState st_;
   NodeQueue queue_;
   Basis root_basis_;
   int root_rows_ = 0;
+  // The root LP after its cuts (incumbent_cluster_cuts keeps them up to date).
+  double root_bound_ = -HUGE_VAL;
+  Eigen::VectorXd root_x_, root_dual_;
+  bool new_incumbent_ = false;
+  ClusterBoundCache formation_cache_;
 };
 
 void BranchAndBound::improve_incumbent(const char* source) {
@@ -72,6 +80,64 @@ void BranchAndBound::improve_incumbent(const char* source) {
   if (std::getenv("FORMBENCH_MILP_TRACE"))
     std::fprintf(stderr, "guided dive after %s: %ld LPs, %.12g -> %.12g, %.3f s\n", source, h.nodes,
                  before, st_.incumbent.value, st_.clock.elapsed());
+}
+
+void BranchAndBound::incumbent_cluster_cuts() {
+  new_incumbent_ = false;
+  if (st_.incumbent.value == HUGE_VAL || st_.s.incumbent_cluster_cuts == 0 ||
+      st_.s.cluster_cut_nodes <= 0 || root_dual_.size() < 2)
+    return;
+  // The root's bound meets the incumbent: the tree closes without any row.
+  if (root_bound_ >= st_.incumbent.value - st_.prune_tolerance()) return;
+  const int old_rows = root_rows_;  // the model's rows without decisions: the root's
+  ClusterCutStats stats;
+  const double before = root_bound_;
+  const int added = add_formation_cluster_cuts(
+      st_, st_.incumbent.x, Vec2{root_dual_[0], root_dual_[1]}, root_x_,
+      static_cast<long>(st_.s.cluster_cut_nodes), 10, &formation_cache_, &stats);
+  if (added == 0) {
+    if (std::getenv("FORMBENCH_MILP_TRACE") && stats.lps > 0)
+      std::fprintf(stderr, "incumbent %.10g: no cluster row, %ld LPs, %.3f s\n",
+                   st_.incumbent.value, stats.lps, st_.clock.elapsed());
+    return;
+  }
+  // The new rows follow the model's other cut rows, before any decision row: in every stored
+  // basis their logicals enter basic (a basis of the larger LP), in every stored dual with 0.
+  const int cols = 4 * st_.model.n;
+  auto widen = [&](Basis* b) { b->insert(b->begin() + cols + old_rows, added, VarStatus::kBasic); };
+  for (auto& on : st_.open) {
+    if (!on || on->dual.size() < static_cast<Eigen::Index>(old_rows)) continue;
+    widen(&on->basis);
+    on->rows += added;
+    Eigen::VectorXd d(on->dual.size() + added);
+    d << on->dual.head(old_rows), Eigen::VectorXd::Zero(added),
+        on->dual.tail(on->dual.size() - old_rows);
+    on->dual = std::move(d);
+  }
+  widen(&st_.incumbent.basis);
+  st_.incumbent.rows += added;
+  widen(&root_basis_);
+  root_rows_ += added;
+  LpResult lp;
+  int rows = 0;
+  if (solve_node_lp(st_.model, {}, &root_basis_, root_rows_, st_.s.lp, &lp, &rows,
+                    &st_.lp_iterations) == LpStatus::kOptimal) {
+    root_bound_ = lp.objective;
+    root_basis_ = lp.basis;
+    root_x_ = lp.x;
+    root_dual_ = lp.row_dual;
+    if (st_.open[0] && st_.records.size() == 1) {  // before the tree: the root node itself
+      OpenNode& root = *st_.open[0];
+      root.bound = lp.objective;
+      root.basis = std::move(lp.basis);
+      root.rows = rows;
+      root.x = std::move(lp.x);
+      root.dual = std::move(lp.row_dual);
+    }
+  }
+  if (std::getenv("FORMBENCH_MILP_TRACE"))
+    std::fprintf(stderr, "incumbent %.10g: %d cluster rows, %ld LPs, root %.12g -> %.12g, %.3f s\n",
+                 st_.incumbent.value, added, stats.lps, before, root_bound_, st_.clock.elapsed());
 }
 
 // Registers an evaluated node: prunes it, takes it as incumbent, or keeps it open. Returns
@@ -96,6 +162,7 @@ bool BranchAndBound::admit(long id, const std::vector<Decision>& dec, LpResult& 
   const Branching b = find_violation(st_.model, dec, q, st_.s.feasibility_tolerance);
   if (b.i < 0) {
     st_.incumbent = {lp.objective, dec, lp.x, lp.basis, rows};
+    new_incumbent_ = true;
     close_leaf(st_, dec, lp.row_dual, false);
     improve_incumbent("tree");
     return false;
@@ -107,6 +174,7 @@ bool BranchAndBound::admit(long id, const std::vector<Decision>& dec, LpResult& 
   node->x = std::move(lp.x);
   node->dual = std::move(lp.row_dual);
   node->violations = b.count;
+  node->cluster_cuts = st_.model.cluster_cuts.size();
   st_.open[id] = std::move(node);
   return true;
 }
@@ -165,6 +233,9 @@ LpStatus BranchAndBound::solve_root(LpResult* lp, int* rows) {
   if (status == LpStatus::kOptimal) {
     root_basis_ = lp->basis;
     root_rows_ = *rows;
+    root_bound_ = lp->objective;
+    root_x_ = lp->x;
+    root_dual_ = lp->row_dual;
   }
   return status;
 }
@@ -200,8 +271,10 @@ FormationResult BranchAndBound::run() {
                    l.found ? "found" : "none", st_.incumbent.value, st_.clock.elapsed());
     if (l.found) improve_incumbent("lattice start");
   }
+  if (st_.incumbent.value < HUGE_VAL) incumbent_cluster_cuts();
   SolveStatus stop = SolveStatus::kOptimal;
   while (!queue_.empty()) {
+    if (new_incumbent_) incumbent_cluster_cuts();
     const long id = queue_.pop();
     if (!st_.open[id]) continue;  // taken by a dive already
     const std::vector<Decision> dec = st_.path(id);
@@ -216,6 +289,19 @@ FormationResult BranchAndBound::run() {
       break;
     }
     std::unique_ptr<OpenNode> node = std::move(st_.open[id]);
+    if (node->cluster_cuts < st_.model.cluster_cuts.size()) {
+      // Solved before the incumbent's cluster rows came: its LP again with them (warm, one
+      // LP), then queued by its new bound or pruned.
+      LpResult lp;
+      int rows = 0;
+      const LpStatus status = solve_node_lp(st_.model, dec, &node->basis, node->rows, st_.s.lp, &lp,
+                                            &rows, &st_.lp_iterations);
+      if (status == LpStatus::kOptimal || status == LpStatus::kInfeasible) {
+        if (admit(id, dec, lp, status, rows)) queue_.push(st_.open[id]->bound, id);
+        continue;
+      }
+      // A failed re-solve: the node is branched on with its old LP (its bound is still valid).
+    }
     if (!branch(id, dec, *node)) {
       st_.open[id] = std::move(node);  // still open: its bound counts below
       stop = SolveStatus::kTimeLimit;

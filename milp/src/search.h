@@ -38,6 +38,7 @@ struct OpenNode {
   Eigen::VectorXd x;
   Eigen::VectorXd dual;
   int violations;
+  size_t cluster_cuts = 0;  // the model's cluster rows when the LP was solved
 };
 
 // The incumbent: the best formation found, as the leaf's decisions and LP data.

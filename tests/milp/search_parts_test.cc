@@ -554,5 +554,35 @@ TEST(SearchParts, ClusterCutsKeepTheCertifiedOptimum) {
     }
 }
 
+// Cluster rows for the contact groups of each new incumbent (added to every open node) change
+// the proof, never the answer: E1-E5 scenes at N = 12 keep their certified optimum, and
+// debug-solution mode, given it, sees no node containing it cut off. Some tree must change.
+TEST(SearchParts, IncumbentClusterCutsKeepTheCertifiedOptimum) {
+  int changed = 0;
+  for (int e = 1; e <= 5; ++e)
+    for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+      SCOPED_TRACE("E" + std::to_string(e) + " seed " + std::to_string(seed));
+      const Instance inst = e_scene(static_cast<Env>(e), 12, seed);
+      changed += expect_same_optimum_for(inst, &Settings::incumbent_cluster_cuts, 0, {1.0});
+    }
+  EXPECT_GE(changed, 2);
+}
+
+// The star that reliability branching left open (benchmark star N = 20 seed 1: 650,000 nodes in
+// 10 s, gap 0.015 %) closes once its incumbents' groups are rows: certified within 20,000
+// nodes, and not without them.
+TEST(SearchParts, IncumbentClusterCutsCloseTheOpenStar) {
+  const Instance inst = benchmark_instance(InstanceShape::kStar, 20, 1);
+  Settings on = default_settings(), off = on;
+  on.node_limit = off.node_limit = 20000;
+  off.incumbent_cluster_cuts = 0;
+  const FormationResult a = closest_balanced_formation(inst, on);
+  const FormationResult b = closest_balanced_formation(inst, off);
+  EXPECT_EQ(a.status, SolveStatus::kOptimal);
+  expect_certified(inst, a);
+  EXPECT_EQ(b.status, SolveStatus::kNodeLimit);
+  EXPECT_GE(b.objective, a.objective - 1e-9);
+}
+
 }  // namespace
 }  // namespace formbench::milp

@@ -69,6 +69,9 @@ struct Settings {
   // Cluster cuts at the root (cluster_cuts.h): LPs of each cluster's own search for its
   // Lagrangian bound; 0 turns them off. An integer.
   double cluster_cut_nodes = 2000;
+  // Cluster rows for every new incumbent's contact groups (robots chained by pairs at the
+  // spacing), at the root's duals, added to every open node (cluster_cuts.h). 0 or 1.
+  double incumbent_cluster_cuts = 1;
   // A constraint counts as satisfied by an LP point when violated by at most this (metres).
   double feasibility_tolerance = 1e-9;
   // Exact certification (rational re-solve of the final leaf, safe bounds of every leaf).
