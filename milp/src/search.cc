@@ -58,8 +58,9 @@ class BranchAndBound {
   FormationResult finish(SolveStatus stop, double bound);
   // The guided dive from the root towards a new incumbent (Settings::guided_dive).
   void improve_incumbent(const char* source);
-  // Cluster rows for the incumbent's contact groups (cluster_cuts.h), at the root's duals; the
-  // root re-solved with them. Before the tree: only the root and the incumbent hold LP data.
+  // Cluster rows for the incumbent's contact groups (cluster_cuts.h), at the root's duals,
+  // inserted into every stored basis and dual; the root re-solved with them (open nodes are
+  // re-solved when popped, run()).
   void incumbent_cluster_cuts();
 
   SearchState st_;
