@@ -304,8 +304,6 @@ int add_formation_cluster_cuts(SearchState& st, const Eigen::VectorXd& x_formati
   return added;
 }
 
-namespace {}  // namespace
-
 LpStatus add_cluster_cuts(SearchState& st, LpResult* lp, int* rows, long node_limit,
                           ClusterCutStats* stats) {
   Model& m = st.model;

@@ -44,12 +44,6 @@ struct ClusterCutStats {
 LpStatus add_cluster_cuts(SearchState& st, LpResult* lp, int* rows, long node_limit,
                           ClusterCutStats* stats);
 
-// Rows for the contact groups of a formation (targets_of(x_formation)): robots chained by pairs at
-// most the spacing (plus 1e-7) apart, groups of 2 to max_size robots, each one's row at lambda
-// (else at half of it) appended to st.model.cluster_cuts when the LP point x violates it. The LP
-// point's violated pairs (add_cluster_cuts) do not show which robots a formation has to spread
-// where the duals make moves along the centroid shift free; a formation's groups do. Returns the
-// number of rows appended (after the model's existing cluster rows).
 // z_C(lambda) and the cheapest placement found, per cluster and lambda, kept across calls.
 struct ClusterBoundCache {
   struct Entry {
@@ -59,8 +53,15 @@ struct ClusterBoundCache {
   std::map<std::tuple<std::vector<int>, double, double>, Entry> entries;
 };
 
-// Groups whose row cannot be violated are not searched: z_C is at most the formation's own value
-// of the row's left side (x_formation: its LP columns).
+// Rows for the contact groups of a formation (targets_of(x_formation)): robots chained by pairs
+// at most the spacing (plus 1e-7) apart, groups of 2 to max_size robots (larger ones are
+// skipped), each one's row at lambda (else at half of it) appended to st.model.cluster_cuts
+// when the LP point x violates it. The LP point's violated pairs (add_cluster_cuts) do not show
+// which robots a formation has to spread where the duals make moves along the centroid shift
+// free; a formation's groups do. A group is not searched when its row cannot be violated: z_C
+// is at most the formation's own value of the row's left side (x_formation: its LP columns),
+// and the search stops at a placement no dearer than x's. Returns the number of rows appended
+// (after the model's existing cluster rows).
 int add_formation_cluster_cuts(SearchState& st, const Eigen::VectorXd& x_formation, Vec2 lambda,
                                const Eigen::VectorXd& x, long node_limit, size_t max_size,
                                ClusterBoundCache* cache, ClusterCutStats* stats);
