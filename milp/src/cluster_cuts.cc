@@ -210,12 +210,15 @@ class ClusterBounds {
       : st_(st), node_limit_(node_limit), cache_(*cache), stats_(stats) {}
   // give_up_at: the search may stop at a placement of that value or less (then the entry is
   // not kept: its z is weaker than the budget gives).
-  Entry get(const std::vector<int>& robots, Vec2 lambda, double give_up_at = -HUGE_VAL) {
-    auto [it, fresh] = cache_.entries.try_emplace({robots, lambda.x, lambda.y});
+  // scale: the search's budget in multiples of node_limit.
+  Entry get(const std::vector<int>& robots, Vec2 lambda, double give_up_at = -HUGE_VAL,
+            long scale = 1) {
+    const long limit = node_limit_ * scale;
+    auto [it, fresh] = cache_.entries.try_emplace({robots, lambda.x, lambda.y, limit});
     if (!fresh) return it->second;
     bool gave_up = false;
     it->second.z = cluster_bound(
-        st_.model, robots, lambda, node_limit_, st_.s.lp, [this] { return st_.out_of_time(); },
+        st_.model, robots, lambda, limit, st_.s.lp, [this] { return st_.out_of_time(); },
         &stats_->lps, &it->second.best, give_up_at, &gave_up);
     Entry e = it->second;
     if (gave_up) cache_.entries.erase(it);
@@ -298,6 +301,14 @@ int add_formation_cluster_cuts(SearchState& st, const Eigen::VectorXd& x_formati
     if (violated_row(zc, m, c, lambda, x, &cut, &best, true)) {
       m.cluster_cuts.push_back(std::move(cut));
       ++added;
+      continue;
+    }
+    if (cluster_value(m, c, lambda, x_formation) > cluster_value(m, c, lambda, x) + tol) {
+      const double z = zc.get(c, lambda, cluster_value(m, c, lambda, x), 10).z;
+      if (z > cluster_value(m, c, lambda, x) + 1e-7 * (1 + std::fabs(z))) {
+        m.cluster_cuts.push_back({c, lambda, z});
+        ++added;
+      }
     }
   }
   stats->cuts += added;

@@ -44,13 +44,14 @@ struct ClusterCutStats {
 LpStatus add_cluster_cuts(SearchState& st, LpResult* lp, int* rows, long node_limit,
                           ClusterCutStats* stats);
 
-// z_C(lambda) and the cheapest placement found, per cluster and lambda, kept across calls.
+// z_C(lambda) and the cheapest placement found, per cluster, lambda and LP budget, kept across
+// calls.
 struct ClusterBoundCache {
   struct Entry {
     double z = -HUGE_VAL;
     std::vector<Vec2> best;
   };
-  std::map<std::tuple<std::vector<int>, double, double>, Entry> entries;
+  std::map<std::tuple<std::vector<int>, double, double, long>, Entry> entries;
 };
 
 // Rows for the contact groups of a formation (targets_of(x_formation)): robots chained by pairs
@@ -60,8 +61,10 @@ struct ClusterBoundCache {
 // which robots a formation has to spread where the duals make moves along the centroid shift
 // free; a formation's groups do. A group is not searched when its row cannot be violated: z_C
 // is at most the formation's own value of the row's left side (x_formation: its LP columns),
-// and the search stops at a placement no dearer than x's. Returns the number of rows appended
-// (after the model's existing cluster rows).
+// and the search stops at a placement no dearer than x's. A group whose search at node_limit
+// LPs ends without a row is searched once more at 10 node_limit LPs at lambda (a 9-robot group of
+// scene N = 20 seed 4 needs far more than 2000). Returns the number of rows appended (after the
+// model's existing cluster rows).
 int add_formation_cluster_cuts(SearchState& st, const Eigen::VectorXd& x_formation, Vec2 lambda,
                                const Eigen::VectorXd& x, long node_limit, size_t max_size,
                                ClusterBoundCache* cache, ClusterCutStats* stats);
