@@ -232,6 +232,9 @@ class ClusterBounds {
   ClusterCutStats* stats_;
 };
 
+// Whether a row with right-hand side z cuts off a point whose left side is value.
+bool row_violated(double z, double value) { return z > value + 1e-7 * (1 + std::fabs(z)); }
+
 // The row of cluster c at the centroid duals when the LP point x violates it, else the row at
 // half of them: at the duals a move along the centroid shift costs nothing (its unit cost is the
 // dual), so a cluster of robots that start close together (rect, star) spreads for free along
@@ -242,9 +245,7 @@ class ClusterBounds {
 bool violated_row(ClusterBounds& zc, const Model& m, const std::vector<int>& c, Vec2 lambda,
                   const Eigen::VectorXd& x, ClusterCut* cut, std::vector<Vec2>* guide,
                   bool give_up = false) {
-  auto violated = [&](Vec2 lam, double z) {
-    return z > cluster_value(m, c, lam, x) + 1e-7 * (1 + std::fabs(z));
-  };
+  auto violated = [&](Vec2 lam, double z) { return row_violated(z, cluster_value(m, c, lam, x)); };
   const ClusterBounds::Entry at =
       zc.get(c, lambda, give_up ? cluster_value(m, c, lambda, x) : -HUGE_VAL);
   *guide = at.best;
@@ -292,9 +293,10 @@ int add_formation_cluster_cuts(SearchState& st, const Eigen::VectorXd& x_formati
     // z_C <= the formation's value at lambda (and at half of it): no row can be violated when
     // that is no more than x's.
     const Vec2 half = lambda * 0.5;
-    const double tol = 1e-7 * (1 + std::fabs(cluster_value(m, c, lambda, x)));
-    if (cluster_value(m, c, lambda, x_formation) <= cluster_value(m, c, lambda, x) + tol &&
-        cluster_value(m, c, half, x_formation) <= cluster_value(m, c, half, x) + tol)
+    const double at_x = cluster_value(m, c, lambda, x);
+    const double tol = 1e-7 * (1 + std::fabs(at_x));
+    const bool may_cut = cluster_value(m, c, lambda, x_formation) > at_x + tol;
+    if (!may_cut && cluster_value(m, c, half, x_formation) <= cluster_value(m, c, half, x) + tol)
       continue;
     ClusterCut cut;
     std::vector<Vec2> best;
@@ -303,9 +305,9 @@ int add_formation_cluster_cuts(SearchState& st, const Eigen::VectorXd& x_formati
       ++added;
       continue;
     }
-    if (cluster_value(m, c, lambda, x_formation) > cluster_value(m, c, lambda, x) + tol) {
-      const double z = zc.get(c, lambda, cluster_value(m, c, lambda, x), 10).z;
-      if (z > cluster_value(m, c, lambda, x) + 1e-7 * (1 + std::fabs(z))) {
+    if (may_cut) {  // once more at 10 times the budget, at lambda
+      const double z = zc.get(c, lambda, at_x, 10).z;
+      if (row_violated(z, at_x)) {
         m.cluster_cuts.push_back({c, lambda, z});
         ++added;
       }

@@ -27,8 +27,7 @@ struct Region {
 inline Region with_edge_lengths(Region r) {
   r.edge_length.clear();
   for (size_t e = 0; e < r.ring.size(); ++e) {
-    const Vec2 d = r.ring[(e + 1) % r.ring.size()] - r.ring[e];
-    r.edge_length.push_back(std::hypot(d.x, d.y));
+    r.edge_length.push_back(norm(r.ring[(e + 1) % r.ring.size()] - r.ring[e]));
   }
   return r;
 }
