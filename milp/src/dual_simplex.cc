@@ -115,16 +115,16 @@ class Solver {
           return res;
         }
         since_refactor = 0;
-        duals_fresh_ = false;
+        compute_duals();
+        primal_valid_ = false;
       }
-      // install() left the duals of the installed basis (most solves end in their first pass).
-      if (!duals_fresh_) compute_duals();
-      duals_fresh_ = false;
+      // y and the reduced costs d_ are install()'s or a refactor's, updated by each pivot since;
+      // x_B likewise once computed (compute_primal; a bound flip has it computed again).
       if (!fix_dual_infeasibilities()) {
         res.status = LpStatus::kNumericalTrouble;
         return res;
       }
-      compute_primal();  // after the flips: the statuses are final for this pass
+      if (!primal_valid_) compute_primal();  // after the flips: statuses final for this pass
       // Leaving row: largest infeasibility relative to the dual steepest-edge weight
       // ||e_p^T B^-1||^2, computed exactly (the basis is tiny).
       int leave = -1;
@@ -174,13 +174,15 @@ class Solver {
       }
       rho_ = binv_.row(leave).transpose();
       const Eigen::VectorXd& rho = rho_;
-      // Harris two-pass ratio test over the nonbasic, non-fixed variables.
+      // Harris two-pass ratio test over the nonbasic, non-fixed variables (alpha_ is kept for
+      // the fixed ones too: the pivot's update of the reduced costs needs it).
       alpha_.assign(n_ + m_, 0.0);
       double theta_max = HUGE_VAL;
       for (int j = 0; j < n_ + m_; ++j) {
-        if (status_[j] == VarStatus::kBasic || lo_[j] == hi_[j]) continue;
+        if (status_[j] == VarStatus::kBasic) continue;
         const double a = sigma * column_dot(rho, j);
         alpha_[j] = a;
+        if (lo_[j] == hi_[j]) continue;
         double dj;
         if (status_[j] == VarStatus::kAtLower) {
           if (a >= -s_.pivot_tolerance) continue;
@@ -232,7 +234,22 @@ class Solver {
         res.status = LpStatus::kNumericalTrouble;
         return res;
       }
-      primal_fresh_ = false;
+      // Duals: y += sigma (d_q / alpha_q) rho, so d_j -= (d_q / alpha_q) alpha_j, which zeroes
+      // the entering one and gives the leaving variable -sigma d_q / alpha_q (row leave of
+      // B^-1 [A | -I] is 1 there).
+      const double dual_step = d_[enter] / alpha_[enter];
+      y_ += (sigma * dual_step) * rho;
+      for (int j = 0; j < n_ + m_; ++j)
+        if (status_[j] != VarStatus::kBasic) d_[j] -= dual_step * alpha_[j];
+      d_[enter] = 0.0;
+      d_[leaving_var] = -sigma * dual_step;
+      // x_B: the entering variable moves by t from its bound, x_B by -t aq, until the leaving
+      // one reaches the bound it violated.
+      const double target = sigma > 0 ? lo_[leaving_var] : hi_[leaving_var];
+      const double primal_step = (xb_[leave] - target) / piv;
+      const double entering_value = value(enter) + primal_step;
+      xb_ -= primal_step * aq_;
+      xb_[leave] = entering_value;
       status_[leaving_var] = sigma > 0 ? VarStatus::kAtLower : VarStatus::kAtUpper;
       status_[enter] = VarStatus::kBasic;
       head_[leave] = enter;
@@ -258,6 +275,9 @@ class Solver {
     out->basis = b;
     out->binv = binv_;
     out->rows = m_;
+    compute_duals();
+    out->cost_basic = cb_;
+    out->y = y_;
     return true;
   }
 
@@ -338,7 +358,17 @@ class Solver {
       }
     }
     for (int t = m0; t < m_; ++t) binv_(t, t) = -1.0;
-    compute_duals();
+    // The appended rows' logicals are basic at cost 0, so y is the factor's padded with zeros
+    // when the old basic variables cost what they did.
+    bool same_costs = f.y.size() == m0 && f.cost_basic.size() == m0;
+    for (int r = 0; r < m0 && same_costs; ++r) same_costs = cost_[head_[r]] == f.cost_basic[r];
+    if (same_costs) {
+      y_.setZero(m_);
+      y_.head(m0) = f.y;
+      reduced_costs();
+    } else {
+      compute_duals();
+    }
     return logicals_dual_feasible();
   }
 
@@ -378,19 +408,24 @@ class Solver {
       r1_pos_.assign(m_, -1);
       for (int q = 0; q < k; ++q) r1_pos_[r1_[q]] = q;
       a11_.setZero(k, k);
-      as_.setZero(m_, k);
+      a21_.clear();
       for (int p = 0; p < k; ++p) {
         const int v = head_[sp_[p]];
         for (int e = cols_->start[v]; e < cols_->start[v + 1]; ++e) {
           const int r = cols_->index[e];
-          as_(r, p) += cols_->value[e];
-          if (r1_pos_[r] >= 0) a11_(r1_pos_[r], p) += cols_->value[e];
+          if (r1_pos_[r] >= 0)
+            a11_(r1_pos_[r], p) += cols_->value[e];
+          else
+            a21_.push_back({r, p, cols_->value[e]});
         }
       }
       Eigen::FullPivLU<Eigen::MatrixXd> lu(a11_);
       if (!lu.isInvertible() || lu.rcond() < 1e-12) return false;
-      inv11_ = lu.inverse();          // z_S = inv11_ * b_R1
-      m21_.noalias() = as_ * inv11_;  // row t: A[t, S] A11^-1
+      inv11_ = lu.inverse();  // z_S = inv11_ * b_R1
+      // Row t of a basic logical: A[t, S] A11^-1, from A[t, S]'s few entries.
+      m21_.setZero(m_, k);
+      for (int q = 0; q < k; ++q)
+        for (const Entry& a : a21_) m21_(a.row, q) += a.value * inv11_(a.col, q);
       for (int p = 0; p < k; ++p)
         for (int q = 0; q < k; ++q) binv_(sp_[p], r1_[q]) = inv11_(p, q);
     }
@@ -404,17 +439,22 @@ class Solver {
   }
 
   void compute_duals() {
-    duals_fresh_ = true;
     cb_.resize(m_);
     for (int r = 0; r < m_; ++r) cb_[r] = cost_[head_[r]];
     y_.noalias() = binv_.transpose() * cb_;
+    reduced_costs();
+  }
+
+  // d = c - [A | -I]^T y on the nonbasic variables, 0 on the basic ones.
+  void reduced_costs() {
     d_.assign(n_ + m_, 0.0);
     for (int j = 0; j < n_ + m_; ++j)
       if (status_[j] != VarStatus::kBasic) d_[j] = cost_[j] - column_dot(y_, j);
   }
 
   // Boxed nonbasic variables whose reduced cost has the wrong sign move to their other bound
-  // (a bound flip keeps the basis dual feasible at no pivot).
+  // (a bound flip keeps the basis dual feasible at no pivot). After a pivot this is rare (the
+  // ratio test keeps the reduced costs within tolerance), so a flip just marks x_B stale.
   bool fix_dual_infeasibilities() {
     for (int j = 0; j < n_ + m_; ++j) {
       if (status_[j] == VarStatus::kBasic) continue;
@@ -424,13 +464,16 @@ class Solver {
       } else if (status_[j] == VarStatus::kAtUpper && d_[j] > s_.dual_feasibility_tolerance) {
         if (!std::isfinite(lo_[j])) return false;
         status_[j] = VarStatus::kAtLower;
+      } else {
+        continue;
       }
+      if (lo_[j] != hi_[j]) primal_valid_ = false;
     }
     return true;
   }
 
   void compute_primal() {
-    primal_fresh_ = true;
+    primal_valid_ = true;
     Eigen::VectorXd& r = rhs_;
     r.setZero(m_);
     for (int j = 0; j < n_ + m_; ++j) {
@@ -448,8 +491,7 @@ class Solver {
   }
 
   void finish(LpResult* res) {
-    // The loop's last pass computed x_B for the final statuses (no pivot or flip since).
-    if (!primal_fresh_) compute_primal();
+    if (!primal_valid_) compute_primal();
     res->x.resize(n_);
     for (int j = 0; j < n_; ++j) res->x[j] = status_[j] == VarStatus::kBasic ? 0.0 : value(j);
     for (int r = 0; r < m_; ++r)
@@ -481,15 +523,23 @@ class Solver {
   Eigen::VectorXd cb_, rhs_;  // compute_duals' c_B, compute_primal's right-hand side
   std::vector<double>&d_ = w_.d, &alpha_ = w_.alpha;
   std::vector<char>& stuck_ = w_.stuck;  // fixed basic variables no pivot can remove
-  // y_ and d_ are those of the current basis and statuses (set by compute_duals, cleared by a
-  // pivot or a refactor); x_B likewise (compute_primal; a pivot clears it).
-  bool duals_fresh_ = false, primal_fresh_ = false;
+  // x_B is that of the current basis and statuses once compute_primal has run (pivots update
+  // it; a refactor or a bound flip clears it).
+  bool primal_valid_ = false;
   // factor(): positions of basic columns, rows of nonbasic logicals, the basic logicals' rows,
   // and the position of a row in r1_ (-1 if none).
   std::vector<int>&sp_ = w_.sp, &r1_ = w_.r1;
   std::vector<char>& logical_basic_ = w_.logical_basic;
   std::vector<int>& r1_pos_ = w_.r1_pos;
-  Eigen::MatrixXd a11_, inv11_, as_, m21_;
+  // factor(): A[R1, S], its inverse, A's entries on S in the other rows, and those rows times
+  // the inverse.
+  struct Entry {
+    int row, col;
+    double value;
+  };
+  Eigen::MatrixXd a11_, inv11_;
+  std::vector<Entry> a21_;
+  Eigen::MatrixXd m21_;
   Eigen::VectorXd rho_, aq_;
   Eigen::RowVectorXd prow_;
 };

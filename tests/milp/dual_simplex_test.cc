@@ -3,6 +3,8 @@
 // infeasible LPs checked by interval reasoning, and warm starts against cold solves.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "formbench/lib/random.h"
 #include "formbench/milp/dual_simplex.h"
 
@@ -138,6 +140,85 @@ TEST(DualSimplex, WarmStartsFromAFactoredParentBasisMatchColdSolves) {
     }
   }
   EXPECT_GT(used, 30);
+}
+
+// The pivots update y, the reduced costs and x_B in place (B^-1 is refactored every
+// refactor_interval pivots): long solves end at the same optimum, satisfying the conditions,
+// whether the updates run for 2, 40 or all pivots between refactors.
+TEST(DualSimplex, LongSolvesWithUpdatedDualsAndPrimalsMatchAcrossRefactorIntervals) {
+  Rng rng(23);
+  long pivots = 0, longest = 0;
+  for (int t = 0; t < 20; ++t) {
+    SCOPED_TRACE("lp " + std::to_string(t));
+    const LpProblem p = random_lp(rng, 40, 60);
+    double objective = 0;
+    for (int interval : {2, 40, 1000000}) {
+      LpSettings s = default_lp_settings();
+      s.refactor_interval = interval;
+      const LpResult r = solve_lp(p, nullptr, s);
+      expect_kkt(p, r);
+      if (interval == 2) {
+        objective = r.objective;
+        pivots += r.iterations;
+        longest = std::max<long>(longest, r.iterations);
+      } else {
+        EXPECT_NEAR(r.objective, objective, 1e-9);
+      }
+    }
+  }
+  EXPECT_GT(longest, 40);  // some solves run past a refactor at the default interval
+  EXPECT_GT(pivots, 20 * 10);
+}
+
+// With a coarse pivot tolerance the ratio test passes over small entries of the pivot row, whose
+// reduced costs then change sign in a pivot: the bound flips that follow move x_B, which must
+// then be recomputed (the conditions are checked at the tolerance the solve ran with).
+TEST(DualSimplex, BoundFlipsAfterAPivotKeepThePrimalExact) {
+  Rng rng(31);
+  int solved = 0;
+  for (int t = 0; t < 40; ++t) {
+    SCOPED_TRACE("lp " + std::to_string(t));
+    const LpProblem p = random_lp(rng, 30, 40);
+    LpSettings s = default_lp_settings();
+    s.pivot_tolerance = 0.05;
+    s.refactor_interval = 1000000;
+    const LpResult r = solve_lp(p, nullptr, s);
+    if (r.status != LpStatus::kOptimal) continue;  // such a tolerance can end a solve early
+    expect_kkt(p, r, 1e-6);
+    ++solved;
+  }
+  EXPECT_GT(solved, 20);
+}
+
+// A factor carries y = B^-T c_B for the children; a child whose basic columns cost otherwise
+// (here: every cost changed) must not start from it.
+TEST(DualSimplex, AFactorsDualsAreNotReusedWhenTheCostsChanged) {
+  Rng rng(29);
+  int used = 0;
+  for (int t = 0; t < 50; ++t) {
+    SCOPED_TRACE("lp " + std::to_string(t));
+    LpProblem p = random_lp(rng, 6, 12);
+    const LpResult first = solve_lp(p, nullptr);
+    ASSERT_EQ(first.status, LpStatus::kOptimal);
+    BasisFactor f;
+    ASSERT_TRUE(factor_basis(p, first.basis, default_lp_settings(), &f));
+    p.a.conservativeResize(7, Eigen::NoChange);
+    p.row_lower.conservativeResize(7);
+    p.row_upper.conservativeResize(7);
+    for (int c = 0; c < 12; ++c) p.a(6, c) = rng.uniform(-1, 1);
+    p.row_lower[6] = p.a.row(6).dot(first.x) + 0.01;
+    p.row_upper[6] = HUGE_VAL;
+    for (int c = 0; c < 12; ++c) p.cost[c] += 0.5 * (c % 2 == 0 ? 1 : -1);
+    const Basis warm = extend_basis(first.basis, 12, 6, 7);
+    const LpResult w = solve_lp(p, &warm, default_lp_settings(), &f), c = solve_lp(p, nullptr);
+    ASSERT_EQ(w.status, c.status);
+    if (c.status == LpStatus::kOptimal) {
+      EXPECT_NEAR(w.objective, c.objective, 1e-9);
+      expect_kkt(p, w);
+      ++used;
+    }
+  }
+  EXPECT_GT(used, 15);
 }
 
 TEST(DualSimplex, InfeasibleLpsComeWithAValidFarkasRay) {

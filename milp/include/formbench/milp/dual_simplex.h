@@ -74,6 +74,7 @@ struct BasisFactor {
   Basis basis;
   Eigen::MatrixXd binv;  // rows x rows; empty when the basis could not be factored
   int rows = 0;
+  Eigen::VectorXd cost_basic, y;  // c_B and y = B^-T c_B (a solve from the factor reuses y)
 };
 
 // Factors basis (of problem's size) into *out; false when it is not a valid nonsingular basis.
