@@ -126,13 +126,16 @@ double cluster_bound(const Model& m, const std::vector<int>& robots, Vec2 lambda
       lower = std::min(lower, safe_bound(sm, node.dec, node.dual));
       continue;
     }
+    // The children start from the node's basis factored once (not once per child).
+    BasisFactor f;
+    const BasisFactor* factor = factor_node(sm, node.dec, node.basis, lps, &f) ? &f : nullptr;
     for (const Decision& c : children) {
       std::vector<Decision> cdec = node.dec;
       cdec.push_back(c);
       LpResult r;
       int rows = 0;
       const LpStatus status =
-          solve_node_lp(sm, cdec, &node.basis, node.rows, lps, &r, &rows, &iterations);
+          solve_node_lp(sm, cdec, &node.basis, node.rows, lps, &r, &rows, &iterations, factor);
       ++used;
       admit(std::move(cdec), r, status, rows);
     }
