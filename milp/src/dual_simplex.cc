@@ -419,9 +419,11 @@ class Solver {
             a21_.push_back({r, p, cols_->value[e]});
         }
       }
-      Eigen::FullPivLU<Eigen::MatrixXd> lu(a11_);
-      if (!lu.isInvertible() || lu.rcond() < 1e-12) return false;
-      inv11_ = lu.inverse();  // z_S = inv11_ * b_R1
+      // Partial pivoting (as simplex codes factor bases): a near-singular block shows in the
+      // condition estimate, NaN included (a zero pivot).
+      lu_.compute(a11_);
+      if (!(lu_.rcond() >= 1e-12)) return false;
+      inv11_ = lu_.inverse();  // z_S = inv11_ * b_R1
       // Row t of a basic logical: A[t, S] A11^-1, from A[t, S]'s few entries.
       m21_.setZero(m_, k);
       for (int q = 0; q < k; ++q)
@@ -538,6 +540,7 @@ class Solver {
     double value;
   };
   Eigen::MatrixXd a11_, inv11_;
+  Eigen::PartialPivLU<Eigen::MatrixXd> lu_;
   std::vector<Entry> a21_;
   Eigen::MatrixXd m21_;
   Eigen::VectorXd rho_, aq_;

@@ -221,6 +221,31 @@ TEST(DualSimplex, AFactorsDualsAreNotReusedWhenTheCostsChanged) {
   EXPECT_GT(used, 15);
 }
 
+// A warm basis whose basic columns are dependent (two equal columns) cannot be factored: the
+// solve falls back to the slack basis and still ends at the optimum.
+TEST(DualSimplex, ASingularWarmBasisFallsBackToTheSlackBasis) {
+  Rng rng(37);
+  for (int t = 0; t < 20; ++t) {
+    SCOPED_TRACE("lp " + std::to_string(t));
+    LpProblem p = random_lp(rng, 4, 6);
+    p.a.col(1) = p.a.col(0);
+    p.col_lower[1] = p.col_lower[0];
+    p.col_upper[1] = p.col_lower[0] + 1;
+    const LpResult cold = solve_lp(p, nullptr);
+    Basis warm(6 + 4, VarStatus::kAtLower);
+    warm[0] = warm[1] = VarStatus::kBasic;  // dependent
+    for (int r = 2; r < 4; ++r) warm[6 + r] = VarStatus::kBasic;
+    BasisFactor f;
+    EXPECT_FALSE(factor_basis(p, warm, default_lp_settings(), &f));
+    const LpResult w = solve_lp(p, &warm);
+    ASSERT_EQ(w.status, cold.status);
+    if (cold.status == LpStatus::kOptimal) {
+      EXPECT_NEAR(w.objective, cold.objective, 1e-9);
+      expect_kkt(p, w);
+    }
+  }
+}
+
 TEST(DualSimplex, InfeasibleLpsComeWithAValidFarkasRay) {
   Rng rng(3);
   int seen = 0;
