@@ -114,16 +114,70 @@ Branching region_branching(const Model& m, const std::vector<Vec2>& q, int i, bo
 
 }  // namespace
 
+namespace {
+
+// How far apart along x two robots can be and still violate the spacing by more than tol: the
+// x-extent of the spacing polygon {d : n_k . d <= s for every k} (at a vertex: two facets'
+// lines meet), widened so that a pair farther apart is apart by the floating-point test as
+// well. HUGE_VAL when the normals leave an angular gap of pi (an unbounded polygon).
+double spacing_reach_x(const Model& m, double tol) {
+  const std::vector<Vec2>& f = m.facets;
+  if (f.empty()) return HUGE_VAL;
+  std::vector<double> angle;
+  for (const Vec2& n : f) angle.push_back(std::atan2(n.y, n.x));
+  std::sort(angle.begin(), angle.end());
+  double gap = angle.front() + 2 * M_PI - angle.back();
+  for (size_t k = 1; k < angle.size(); ++k) gap = std::max(gap, angle[k] - angle[k - 1]);
+  if (gap >= M_PI - 1e-9) return HUGE_VAL;
+  const double s = m.spacing, slack = 1e-9 * (std::fabs(s) + 1);
+  double reach = 0;
+  for (size_t a = 0; a < f.size(); ++a)
+    for (size_t b = a + 1; b < f.size(); ++b) {
+      const double det = cross(f[a], f[b]);
+      if (std::fabs(det) < 1e-12) continue;
+      const Vec2 d{s * (f[b].y - f[a].y) / det, s * (f[a].x - f[b].x) / det};  // both tight
+      bool vertex = true;
+      for (const Vec2& n : f) vertex = vertex && dot(n, d) <= s + slack;
+      if (vertex) reach = std::max(reach, std::fabs(d.x));
+    }
+  return reach * (1 + 1e-6) + slack + std::fabs(tol);
+}
+
+}  // namespace
+
+std::vector<PairViolation> close_pairs(const Model& m, const std::vector<Decision>& dec,
+                                       const std::vector<Vec2>& q, double tol) {
+  std::vector<int64_t> fixed;
+  for (const Decision& d : dec)
+    if (d.kind == Decision::kSpacing) fixed.push_back(static_cast<int64_t>(d.i) * m.n + d.j);
+  std::sort(fixed.begin(), fixed.end());
+  const double reach = spacing_reach_x(m, tol);
+  std::vector<int> order(m.n);
+  for (int i = 0; i < m.n; ++i) order[i] = i;
+  std::sort(order.begin(), order.end(),
+            [&](int a, int b) { return q[a].x < q[b].x || (q[a].x == q[b].x && a < b); });
+  std::vector<PairViolation> out;
+  for (size_t a = 0; a < order.size(); ++a)
+    for (size_t b = a + 1; b < order.size() && q[order[b]].x - q[order[a]].x < reach; ++b) {
+      const int i = std::min(order[a], order[b]), j = std::max(order[a], order[b]);
+      if (std::binary_search(fixed.begin(), fixed.end(), static_cast<int64_t>(i) * m.n + j))
+        continue;
+      const double v = pair_violation(m, q[i], q[j]);
+      if (v > tol) out.push_back({v, i, j});
+    }
+  std::sort(out.begin(), out.end(), [](const PairViolation& a, const PairViolation& b) {
+    return a.i < b.i || (a.i == b.i && a.j < b.j);
+  });
+  return out;
+}
+
 Branching find_violation(const Model& m, const std::vector<Decision>& dec,
                          const std::vector<Vec2>& q, double tol) {
   const size_t nh = m.hole_pieces.size();
-  std::vector<char> region_fixed(m.n, 0), pair_fixed(m.n * m.n, 0), outer_fixed(m.n, 0),
-      hole_fixed(m.n * nh, 0);
+  std::vector<char> region_fixed(m.n, 0), outer_fixed(m.n, 0), hole_fixed(m.n * nh, 0);
   for (const Decision& d : dec) {
     if (d.kind == Decision::kRegion)
       region_fixed[d.i] = 1;
-    else if (d.kind == Decision::kSpacing)
-      pair_fixed[d.i * m.n + d.j] = 1;
     else if (d.kind == Decision::kOuter)
       outer_fixed[d.i] = 1;
     else if (d.kind == Decision::kHoleEdge)
@@ -141,35 +195,22 @@ Branching find_violation(const Model& m, const std::vector<Decision>& dec,
       b.count = count;
     }
   }
-  for (int i = 0; i < m.n; ++i)
-    for (int j = i + 1; j < m.n; ++j) {
-      if (pair_fixed[i * m.n + j]) continue;
-      const double v = pair_violation(m, q[i], q[j]);
-      if (v <= tol) continue;
-      ++b.count;
-      if (b.i >= 0 && b.kind != Decision::kSpacing) continue;
-      if (b.i < 0 || v > b.amount) {
-        b.amount = v;
-        b.kind = Decision::kSpacing;
-        b.i = i;
-        b.j = j;
-      }
+  for (const PairViolation& p : close_pairs(m, dec, q, tol)) {
+    ++b.count;
+    if (b.i >= 0 && b.kind != Decision::kSpacing) continue;
+    if (b.i < 0 || p.amount > b.amount) {
+      b.amount = p.amount;
+      b.kind = Decision::kSpacing;
+      b.i = p.i;
+      b.j = p.j;
     }
+  }
   return b;
 }
 
 std::vector<PairViolation> violated_pairs(const Model& m, const std::vector<Decision>& dec,
                                           const std::vector<Vec2>& q, double tol) {
-  std::vector<char> fixed(m.n * m.n, 0);
-  for (const Decision& d : dec)
-    if (d.kind == Decision::kSpacing) fixed[d.i * m.n + d.j] = 1;
-  std::vector<PairViolation> cand;
-  for (int i = 0; i < m.n; ++i)
-    for (int j = i + 1; j < m.n; ++j) {
-      if (fixed[i * m.n + j]) continue;
-      const double v = pair_violation(m, q[i], q[j]);
-      if (v > tol) cand.push_back({v, i, j});
-    }
+  std::vector<PairViolation> cand = close_pairs(m, dec, q, tol);
   std::sort(cand.begin(), cand.end(),
             [](const PairViolation& a, const PairViolation& c) { return a.amount > c.amount; });
   return cand;

@@ -45,6 +45,11 @@ struct PairViolation {
 std::vector<PairViolation> violated_pairs(const Model& m, const std::vector<Decision>& dec,
                                           const std::vector<Vec2>& q, double tol);
 
+// The same pairs in the order (i, j), found by a sweep along x over the pairs that can be
+// closer than the spacing (not all N (N - 1) / 2 of them).
+std::vector<PairViolation> close_pairs(const Model& m, const std::vector<Decision>& dec,
+                                       const std::vector<Vec2>& q, double tol);
+
 // A child of a branching with its LP (solved warm from the parent).
 struct ChildLp {
   Decision decision;

@@ -11,12 +11,14 @@
 #include <chrono>
 #include <initializer_list>
 #include <numeric>
+#include <tuple>
 
 #include "formbench/lib/instance.h"
 #include "formbench/lib/random.h"
 #include "formbench/lib/scene.h"
 #include "formbench/milp/formation.h"
 #include "formbench/milp/instances.h"
+#include "milp/src/branching.h"
 #include "milp/src/cluster_cuts.h"
 #include "milp/src/lattice.h"
 #include "milp/src/model.h"
@@ -336,6 +338,55 @@ std::vector<std::vector<int>> order_classes(const detail::Model& m) {
 // start on one side outside F's box, no robot is in two classes, and on random targets in the
 // box the canonical order holds the rows, keeps the set of targets, and costs exactly the least
 // over all permutations within the classes.
+// The pairs closer than the spacing come from a sweep along x (close_pairs, under find_violation
+// and violated_pairs); they must be every pair a test of all N (N - 1) / 2 finds, with the same
+// violations, in the order (i, j), decided pairs left out: spacing polygons of 3 to 16 facets,
+// points on shared x coordinates and at the polygon's reach, and normals that leave it unbounded.
+TEST(SearchParts, ClosePairsAreEveryViolatedPair) {
+  Rng rng(41);
+  int found = 0;
+  for (int k : {3, 4, 5, 8, 16, 2}) {
+    for (int t = 0; t < 20; ++t) {
+      SCOPED_TRACE("facets " + std::to_string(k) + " trial " + std::to_string(t));
+      detail::Model m;
+      m.n = 60;
+      m.spacing = 0.1;
+      m.facets = k == 2 ? std::vector<Vec2>{{1, 0}, {0, 1}} : detail::spacing_normals(k);
+      std::vector<Vec2> q(m.n);
+      for (int i = 0; i < m.n; ++i) {
+        q[i] = {rng.uniform(0, 0.6), rng.uniform(0, 0.6)};
+        if (i % 7 == 1) q[i].x = q[i - 1].x;  // shared x
+        if (i % 11 == 2) q[i] = q[i - 1] + Vec2{m.spacing / std::cos(M_PI / std::max(k, 3)), 0};
+        if (i % 13 == 3) q[i] = q[i - 1] + Vec2{m.spacing - 2e-9, 1e-3};  // just violated
+      }
+      std::vector<detail::Decision> dec;
+      for (int d = 0; d < 10; ++d) {
+        const int i = static_cast<int>(rng.uniform_int(0, m.n - 2));
+        const int j = static_cast<int>(rng.uniform_int(i + 1, m.n - 1));
+        dec.push_back({detail::Decision::kSpacing, i, j, 0});
+      }
+      std::vector<std::tuple<int, int, double>> brute;
+      for (int i = 0; i < m.n; ++i)
+        for (int j = i + 1; j < m.n; ++j) {
+          bool decided = false;
+          for (const detail::Decision& d : dec) decided = decided || (d.i == i && d.j == j);
+          double apart = -HUGE_VAL;
+          for (const Vec2& n : m.facets) apart = std::max(apart, dot(n, q[i] - q[j]));
+          if (!decided && m.spacing - apart > 1e-9) brute.emplace_back(i, j, m.spacing - apart);
+        }
+      const std::vector<detail::PairViolation> got = detail::close_pairs(m, dec, q, 1e-9);
+      ASSERT_EQ(got.size(), brute.size());
+      for (size_t p = 0; p < got.size(); ++p) {
+        EXPECT_EQ(got[p].i, std::get<0>(brute[p]));
+        EXPECT_EQ(got[p].j, std::get<1>(brute[p]));
+        EXPECT_EQ(got[p].amount, std::get<2>(brute[p]));
+      }
+      found += static_cast<int>(got.size());
+    }
+  }
+  EXPECT_GT(found, 1000);
+}
+
 TEST(SearchParts, SymmetryOrderIsTheCheapestPermutation) {
   Rng rng(5);
   int classes_seen = 0;
