@@ -70,6 +70,12 @@ double cluster_bound(const Model& m, const std::vector<int>& robots, Vec2 lambda
                      const LpSettings& lps, const std::function<bool()>& out_of_time,
                      long* lp_count, std::vector<Vec2>* best, double give_up_at, bool* gave_up) {
   const Model sm = cluster_model(m, robots, lambda);
+  // The rows no decision changes (a robot's hull rows, the order rows) in intervals once, for
+  // every closed leaf's safe bound; not kept if the intervals could not decide them.
+  bool& undecided = IntervalFlag::undecided();
+  undecided = false;
+  const LpData<Interval> fixed = node_independent_rows<Interval>(sm);
+  const LpData<Interval>* fixed_rows = undecided ? nullptr : &fixed;
   const double tol = 1e-9;
   double lower = HUGE_VAL, upper = HUGE_VAL;
   bool failed = false;
@@ -83,10 +89,10 @@ double cluster_bound(const Model& m, const std::vector<int>& robots, Vec2 lambda
                     int rows) {
     double b;
     if (status == LpStatus::kInfeasible) {
-      b = safe_infeasibility(sm, dec, r.row_dual);
-      if (b != HUGE_VAL) b = safe_bound(sm, dec, Eigen::VectorXd::Zero(rows));
+      b = safe_infeasibility(sm, dec, r.row_dual, fixed_rows);
+      if (b != HUGE_VAL) b = safe_bound(sm, dec, Eigen::VectorXd::Zero(rows), fixed_rows);
     } else {
-      b = safe_bound(sm, dec, r.row_dual);
+      b = safe_bound(sm, dec, r.row_dual, fixed_rows);
     }
     lower = std::min(lower, b);
   };
@@ -123,7 +129,7 @@ double cluster_bound(const Model& m, const std::vector<int>& robots, Vec2 lambda
     queue.pop();
     SubNode node = std::move(nodes[id]);
     if (node.bound >= upper - tol) {
-      lower = std::min(lower, safe_bound(sm, node.dec, node.dual));
+      lower = std::min(lower, safe_bound(sm, node.dec, node.dual, fixed_rows));
       continue;
     }
     // The children start from the node's basis factored once (not once per child).
@@ -145,7 +151,7 @@ double cluster_bound(const Model& m, const std::vector<int>& robots, Vec2 lambda
   while (!queue.empty()) {  // node limit: the open nodes' own bounds
     const SubNode& node = nodes[queue.top().second];
     queue.pop();
-    lower = std::min(lower, safe_bound(sm, node.dec, node.dual));
+    lower = std::min(lower, safe_bound(sm, node.dec, node.dual, fixed_rows));
   }
   return lower;
 }

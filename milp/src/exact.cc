@@ -147,11 +147,11 @@ double IntervalBound::sum_down(int skip, double extra) const {
 }
 
 IntervalBound interval_bound(const Model& m, const std::vector<Decision>& decisions,
-                             const Eigen::VectorXd& row_dual) {
+                             const Eigen::VectorXd& row_dual, const LpData<Interval>* fixed_rows) {
   IntervalBound out;
   bool& undecided = IntervalFlag::undecided();
   undecided = false;
-  LpData<Interval> lp = build_lp<Interval>(m, decisions);
+  LpData<Interval> lp = build_lp<Interval>(m, decisions, Interval(0), fixed_rows);
   if (undecided) return out;
   if (lp.empty) {
     out.ok = out.empty = true;
@@ -171,8 +171,8 @@ IntervalBound interval_bound(const Model& m, const std::vector<Decision>& decisi
 }
 
 double safe_bound(const Model& m, const std::vector<Decision>& decisions,
-                  const Eigen::VectorXd& row_dual) {
-  const IntervalBound ib = interval_bound(m, decisions, row_dual);
+                  const Eigen::VectorXd& row_dual, const LpData<Interval>* fixed_rows) {
+  const IntervalBound ib = interval_bound(m, decisions, row_dual, fixed_rows);
   if (ib.ok && ib.empty) return HUGE_VAL;
   if (ib.ok) {
     IntervalFlag::undecided() = false;
@@ -209,10 +209,10 @@ bool farkas_rows(const LpData<T>& lp, const Eigen::VectorXd& ray, int sign, std:
 
 // Whether intervals prove the ray: min over the boxes of g^T x - y^T s > 0 for either sign.
 bool interval_infeasible(const Model& m, const std::vector<Decision>& decisions,
-                         const Eigen::VectorXd& ray) {
+                         const Eigen::VectorXd& ray, const LpData<Interval>* fixed_rows) {
   bool& undecided = IntervalFlag::undecided();
   undecided = false;
-  const LpData<Interval> lp = build_lp<Interval>(m, decisions);
+  const LpData<Interval> lp = build_lp<Interval>(m, decisions, Interval(0), fixed_rows);
   if (undecided) return false;
   if (lp.empty) return true;
   if (static_cast<size_t>(ray.size()) != lp.rows.size()) return false;
@@ -229,8 +229,8 @@ bool interval_infeasible(const Model& m, const std::vector<Decision>& decisions,
 }
 
 double safe_infeasibility(const Model& m, const std::vector<Decision>& decisions,
-                          const Eigen::VectorXd& ray) {
-  if (interval_infeasible(m, decisions, ray)) return HUGE_VAL;
+                          const Eigen::VectorXd& ray, const LpData<Interval>* fixed_rows) {
+  if (interval_infeasible(m, decisions, ray, fixed_rows)) return HUGE_VAL;
   return rational_safe_infeasibility(m, decisions, ray);
 }
 

@@ -20,8 +20,10 @@ namespace formbench::milp::detail {
 // c^T x = (c - A^T y)^T x + y^T (A x) >= sum_j min over [l_j,u_j] of d_j x_j + sum_r min over
 // the row range of y_r s_r, evaluated in rationals with y's entries clamped to the sign the
 // row's finite side allows (Neumaier & Shcherbina 2004). Rounded down to a double.
+// fixed_rows (here and below): node_independent_rows<Interval>(m) when the caller keeps it for
+// many nodes of one model; the result is the same.
 double safe_bound(const Model& m, const std::vector<Decision>& decisions,
-                  const Eigen::VectorXd& row_dual);
+                  const Eigen::VectorXd& row_dual, const LpData<Interval>* fixed_rows = nullptr);
 
 // safe_bound and safe_infeasibility try interval_bound / interval_infeasible first and use the
 // rational versions below only when the intervals cannot decide.
@@ -31,7 +33,7 @@ double rational_safe_infeasibility(const Model& m, const std::vector<Decision>& 
                                    const Eigen::VectorXd& ray);
 // True when outward-rounded intervals prove the Farkas ray (false: not decided).
 bool interval_infeasible(const Model& m, const std::vector<Decision>& decisions,
-                         const Eigen::VectorXd& ray);
+                         const Eigen::VectorXd& ray, const LpData<Interval>* fixed_rows = nullptr);
 
 // The Neumaier-Shcherbina bound of the node LP of decisions in outward-rounded interval
 // arithmetic (interval.h), term by term: a lower bound of the constant and row part, and per
@@ -48,12 +50,13 @@ struct IntervalBound {
   double sum_down(int skip = -1, double extra = 0) const;
 };
 IntervalBound interval_bound(const Model& m, const std::vector<Decision>& decisions,
-                             const Eigen::VectorXd& row_dual);
+                             const Eigen::VectorXd& row_dual,
+                             const LpData<Interval>* fixed_rows = nullptr);
 
 // +infinity when the node LP is proven infeasible exactly (an empty box, or the Farkas ray
 // shows that y^T(Ax) cannot take the value y^T s requires), -infinity otherwise.
 double safe_infeasibility(const Model& m, const std::vector<Decision>& decisions,
-                          const Eigen::VectorXd& ray);
+                          const Eigen::VectorXd& ray, const LpData<Interval>* fixed_rows = nullptr);
 
 struct ExactSolution {
   bool feasible = false;

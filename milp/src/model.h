@@ -145,6 +145,12 @@ class SparseRows {
     entries_.insert(entries_.end(), row.begin(), row.end());
     start_.push_back(entries_.size());
   }
+  // Every row of o after these.
+  void append(const SparseRows& o) {
+    const size_t base = entries_.size();
+    entries_.insert(entries_.end(), o.entries_.begin(), o.entries_.end());
+    for (size_t r = 1; r < o.start_.size(); ++r) start_.push_back(base + o.start_[r]);
+  }
   // A row entry by entry: add() its entries, then end_row().
   void add(int c, T v) { entries_.emplace_back(c, std::move(v)); }
   void end_row() { start_.push_back(entries_.size()); }
@@ -430,11 +436,26 @@ void add_decision_rows(const Model& m, const std::vector<Decision>& decisions, T
   }
 }
 
+// The rows of the model that no decision changes (centroid and order rows, hull and cluster
+// cuts, at margin 0), in build_lp's order: built once, they serve every node of a model that
+// gets no new cuts (build_lp's fixed_rows).
+template <class T>
+LpData<T> node_independent_rows(const Model& m) {
+  LpData<T> lp;
+  lp.cols = 4 * m.n;
+  add_centroid_and_order_rows(m, &lp);
+  add_hull_rows(m, &lp);
+  add_cluster_rows(m, T(0), &lp);
+  return lp;
+}
+
 // The LP of a node: the relaxation (bounding box, centroid rows) plus the node's
 // decisions, in order, so a parent's rows are a prefix of its children's. margin tightens every
-// decision (boxes shrink, spacing grows) for the exact repair; 0 otherwise.
+// decision (boxes shrink, spacing grows) for the exact repair; 0 otherwise. fixed_rows, when
+// given, is node_independent_rows(m) (margin must be 0), copied instead of built again.
 template <class T>
-LpData<T> build_lp(const Model& m, const std::vector<Decision>& decisions, T margin = T(0)) {
+LpData<T> build_lp(const Model& m, const std::vector<Decision>& decisions, T margin = T(0),
+                   const LpData<T>* fixed_rows = nullptr) {
   LpData<T> lp;
   lp.cols = 4 * m.n;
   {
@@ -449,9 +470,18 @@ LpData<T> build_lp(const Model& m, const std::vector<Decision>& decisions, T mar
     lp.row_hi_inf.reserve(rows);
   }
   add_columns(m, decisions, margin, &lp);
-  add_centroid_and_order_rows(m, &lp);
-  add_hull_rows(m, &lp);
-  add_cluster_rows(m, margin, &lp);
+  if (fixed_rows) {
+    const LpData<T>& f = *fixed_rows;
+    lp.rows.append(f.rows);
+    lp.row_lo.insert(lp.row_lo.end(), f.row_lo.begin(), f.row_lo.end());
+    lp.row_hi.insert(lp.row_hi.end(), f.row_hi.begin(), f.row_hi.end());
+    lp.row_lo_inf.insert(lp.row_lo_inf.end(), f.row_lo_inf.begin(), f.row_lo_inf.end());
+    lp.row_hi_inf.insert(lp.row_hi_inf.end(), f.row_hi_inf.begin(), f.row_hi_inf.end());
+  } else {
+    add_centroid_and_order_rows(m, &lp);
+    add_hull_rows(m, &lp);
+    add_cluster_rows(m, margin, &lp);
+  }
   add_decision_rows(m, decisions, margin, &lp);
   return lp;
 }

@@ -92,8 +92,7 @@ struct Node {
   Eigen::VectorXd dual;
 };
 
-std::vector<Node> random_dives(const Instance& inst, std::uint64_t seed, int dives) {
-  const Model m = make_model(inst);
+std::vector<Node> random_dives(const Model& m, std::uint64_t seed, int dives) {
   std::mt19937_64 rng(seed);
   std::vector<Node> out;
   for (int d = 0; d < dives; ++d) {
@@ -118,7 +117,7 @@ void check_instance(const Instance& inst, std::uint64_t seed, int* bounds, int* 
   const Model m = make_model(inst);
   std::mt19937_64 rng(seed);
   std::normal_distribution<double> noise(0, 1e-3);
-  for (const Node& n : random_dives(inst, seed, 6)) {
+  for (const Node& n : random_dives(m, seed, 6)) {
     if (n.status == LpStatus::kOptimal) {
       // The LP's duals and a perturbed (suboptimal) copy.
       for (int pert = 0; pert < 2; ++pert) {
@@ -154,6 +153,50 @@ TEST(Interval, SafeBoundsOfRealNodesMatchTheRationalOnes) {
                    &bounds, &rays);
   }
   EXPECT_GT(bounds, 200);
+  EXPECT_GT(rays, 0);
+}
+
+// The rows no decision changes, built once (node_independent_rows) and copied into every node's
+// interval LP, give the bounds and ray proofs that building them per node gives, to the bit: on
+// models with hull rows for every robot and slanted hull edge (as the cluster models have) and a
+// cluster row, at the nodes of random dives.
+TEST(Interval, NodeIndependentRowsKeptOnceGiveTheSameBounds) {
+  int bounds = 0, rays = 0;
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    for (const Instance& inst :
+         {benchmark_instance(InstanceShape::kStar, 10, seed),
+          scene_instance(generate_scene(static_cast<Env>(1 + seed % 5), 10, seed))}) {
+      Model m = make_model(inst);
+      const size_t h = m.hull.size();
+      for (int i = 0; i < m.n; ++i)
+        for (size_t e = 0; e < h; ++e)
+          if (m.hull[e].x != m.hull[(e + 1) % h].x && m.hull[e].y != m.hull[(e + 1) % h].y)
+            m.hull_cuts.push_back({i, static_cast<int>(e)});
+      m.cluster_cuts.push_back({{0, 1}, {0.25, -0.5}, -1e3});
+      ASSERT_GT(m.hull_cuts.size(), 0u);
+      IntervalFlag::undecided() = false;
+      const LpData<Interval> fixed = node_independent_rows<Interval>(m);
+      ASSERT_FALSE(IntervalFlag::undecided());
+      for (const Node& n : random_dives(m, seed, 6)) {
+        if (n.status == LpStatus::kOptimal) {
+          const IntervalBound a = interval_bound(m, n.dec, n.dual),
+                              b = interval_bound(m, n.dec, n.dual, &fixed);
+          ASSERT_EQ(a.ok, b.ok);
+          EXPECT_EQ(a.rows_lo, b.rows_lo);
+          EXPECT_EQ(a.term_lo, b.term_lo);
+          EXPECT_EQ(safe_bound(m, n.dec, n.dual), safe_bound(m, n.dec, n.dual, &fixed));
+          ++bounds;
+        } else if (n.status == LpStatus::kInfeasible && n.dual.size() > 0) {
+          EXPECT_EQ(interval_infeasible(m, n.dec, n.dual),
+                    interval_infeasible(m, n.dec, n.dual, &fixed));
+          EXPECT_EQ(safe_infeasibility(m, n.dec, n.dual),
+                    safe_infeasibility(m, n.dec, n.dual, &fixed));
+          ++rays;
+        }
+      }
+    }
+  }
+  EXPECT_GT(bounds, 50);
   EXPECT_GT(rays, 0);
 }
 
