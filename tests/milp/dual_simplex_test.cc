@@ -108,17 +108,19 @@ TEST(DualSimplex, WarmStartsAfterBoundChangesAndAddedRowsMatchColdSolves) {
 }
 
 // Warm starts from the parent's factored basis (BasisFactor: B^-1 extended by blocks for the
-// appended rows) against cold solves, with bound changes and one or two appended rows.
-TEST(DualSimplex, WarmStartsFromAFactoredParentBasisMatchColdSolves) {
-  Rng rng(17);
+// appended rows) against cold solves, with bound changes and one or two appended rows; with
+// change_costs every column's cost changes too, so the factor's y must not be the child's start.
+// Returns the number of children solved to optimality.
+int factored_children(Rng& rng, int trials, bool change_costs) {
   int used = 0;
-  for (int t = 0; t < 100; ++t) {
+  for (int t = 0; t < trials; ++t) {
     SCOPED_TRACE("lp " + std::to_string(t));
     LpProblem p = random_lp(rng, 6, 12);
     const LpResult first = solve_lp(p, nullptr);
-    ASSERT_EQ(first.status, LpStatus::kOptimal);
+    EXPECT_EQ(first.status, LpStatus::kOptimal);
+    if (first.status != LpStatus::kOptimal) continue;
     BasisFactor f;
-    ASSERT_TRUE(factor_basis(p, first.basis, default_lp_settings(), &f));
+    EXPECT_TRUE(factor_basis(p, first.basis, default_lp_settings(), &f));
     const int j = static_cast<int>(rng.uniform_int(0, 11));
     p.col_upper[j] = std::max(p.col_lower[j], first.x[j] - 0.05);
     const int added = 1 + t % 2;
@@ -130,16 +132,30 @@ TEST(DualSimplex, WarmStartsFromAFactoredParentBasisMatchColdSolves) {
       p.row_lower[r] = p.a.row(r).dot(first.x) + 0.01;
       p.row_upper[r] = HUGE_VAL;
     }
+    if (change_costs)
+      for (int c = 0; c < 12; ++c) p.cost[c] += 0.5 * (c % 2 == 0 ? 1 : -1);
     const Basis warm = extend_basis(first.basis, 12, 6, 6 + added);
     const LpResult w = solve_lp(p, &warm, default_lp_settings(), &f), c = solve_lp(p, nullptr);
-    ASSERT_EQ(w.status, c.status);
-    if (c.status == LpStatus::kOptimal) {
+    EXPECT_EQ(w.status, c.status);
+    if (c.status == LpStatus::kOptimal && w.status == c.status) {
       EXPECT_NEAR(w.objective, c.objective, 1e-9);
       expect_kkt(p, w);
       ++used;
     }
   }
-  EXPECT_GT(used, 30);
+  return used;
+}
+
+TEST(DualSimplex, WarmStartsFromAFactoredParentBasisMatchColdSolves) {
+  Rng rng(17);
+  EXPECT_GT(factored_children(rng, 100, false), 30);
+}
+
+// A factor carries y = B^-T c_B for the children; a child whose basic columns cost otherwise
+// must not start from it.
+TEST(DualSimplex, AFactorsDualsAreNotReusedWhenTheCostsChanged) {
+  Rng rng(29);
+  EXPECT_GT(factored_children(rng, 50, true), 15);
 }
 
 // The pivots update y, the reduced costs and x_B in place (B^-1 is refactored every
@@ -188,37 +204,6 @@ TEST(DualSimplex, BoundFlipsAfterAPivotKeepThePrimalExact) {
     ++solved;
   }
   EXPECT_GT(solved, 20);
-}
-
-// A factor carries y = B^-T c_B for the children; a child whose basic columns cost otherwise
-// (here: every cost changed) must not start from it.
-TEST(DualSimplex, AFactorsDualsAreNotReusedWhenTheCostsChanged) {
-  Rng rng(29);
-  int used = 0;
-  for (int t = 0; t < 50; ++t) {
-    SCOPED_TRACE("lp " + std::to_string(t));
-    LpProblem p = random_lp(rng, 6, 12);
-    const LpResult first = solve_lp(p, nullptr);
-    ASSERT_EQ(first.status, LpStatus::kOptimal);
-    BasisFactor f;
-    ASSERT_TRUE(factor_basis(p, first.basis, default_lp_settings(), &f));
-    p.a.conservativeResize(7, Eigen::NoChange);
-    p.row_lower.conservativeResize(7);
-    p.row_upper.conservativeResize(7);
-    for (int c = 0; c < 12; ++c) p.a(6, c) = rng.uniform(-1, 1);
-    p.row_lower[6] = p.a.row(6).dot(first.x) + 0.01;
-    p.row_upper[6] = HUGE_VAL;
-    for (int c = 0; c < 12; ++c) p.cost[c] += 0.5 * (c % 2 == 0 ? 1 : -1);
-    const Basis warm = extend_basis(first.basis, 12, 6, 7);
-    const LpResult w = solve_lp(p, &warm, default_lp_settings(), &f), c = solve_lp(p, nullptr);
-    ASSERT_EQ(w.status, c.status);
-    if (c.status == LpStatus::kOptimal) {
-      EXPECT_NEAR(w.objective, c.objective, 1e-9);
-      expect_kkt(p, w);
-      ++used;
-    }
-  }
-  EXPECT_GT(used, 15);
 }
 
 // A warm basis whose basic columns are dependent (two equal columns) cannot be factored: the
