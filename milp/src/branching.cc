@@ -151,20 +151,27 @@ std::vector<PairViolation> close_pairs(const Model& m, const std::vector<Decisio
   for (const Decision& d : dec)
     if (d.kind == Decision::kSpacing) fixed.push_back(static_cast<int64_t>(d.i) * m.n + d.j);
   std::sort(fixed.begin(), fixed.end());
+  std::vector<PairViolation> out;
+  auto test = [&](int i, int j) {
+    if (std::binary_search(fixed.begin(), fixed.end(), static_cast<int64_t>(i) * m.n + j)) return;
+    const double v = pair_violation(m, q[i], q[j]);
+    if (v > tol) out.push_back({v, i, j});
+  };
   const double reach = spacing_reach_x(m, tol);
+  bool finite = true;
+  for (const Vec2& p : q) finite = finite && std::isfinite(p.x);
+  if (reach == HUGE_VAL || !finite) {  // every pair (a NaN or infinite x cannot be sorted by)
+    for (int i = 0; i < m.n; ++i)
+      for (int j = i + 1; j < m.n; ++j) test(i, j);
+    return out;
+  }
   std::vector<int> order(m.n);
   for (int i = 0; i < m.n; ++i) order[i] = i;
   std::sort(order.begin(), order.end(),
             [&](int a, int b) { return q[a].x < q[b].x || (q[a].x == q[b].x && a < b); });
-  std::vector<PairViolation> out;
   for (size_t a = 0; a < order.size(); ++a)
-    for (size_t b = a + 1; b < order.size() && q[order[b]].x - q[order[a]].x < reach; ++b) {
-      const int i = std::min(order[a], order[b]), j = std::max(order[a], order[b]);
-      if (std::binary_search(fixed.begin(), fixed.end(), static_cast<int64_t>(i) * m.n + j))
-        continue;
-      const double v = pair_violation(m, q[i], q[j]);
-      if (v > tol) out.push_back({v, i, j});
-    }
+    for (size_t b = a + 1; b < order.size() && q[order[b]].x - q[order[a]].x < reach; ++b)
+      test(std::min(order[a], order[b]), std::max(order[a], order[b]));
   std::sort(out.begin(), out.end(), [](const PairViolation& a, const PairViolation& b) {
     return a.i < b.i || (a.i == b.i && a.j < b.j);
   });

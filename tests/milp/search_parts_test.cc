@@ -342,11 +342,37 @@ std::vector<std::vector<int>> order_classes(const detail::Model& m) {
 // and violated_pairs); they must be every pair a test of all N (N - 1) / 2 finds, with the same
 // violations, in the order (i, j), decided pairs left out: spacing polygons of 3 to 16 facets,
 // points on shared x coordinates and at the polygon's reach, and normals that leave it unbounded.
+// Every pair i < j not in dec whose spacing is violated by more than 1e-9, by testing them all.
+std::vector<detail::PairViolation> all_violated_pairs(const detail::Model& m,
+                                                      const std::vector<detail::Decision>& dec,
+                                                      const std::vector<Vec2>& q) {
+  std::vector<detail::PairViolation> out;
+  for (int i = 0; i < m.n; ++i)
+    for (int j = i + 1; j < m.n; ++j) {
+      bool decided = false;
+      for (const detail::Decision& d : dec) decided = decided || (d.i == i && d.j == j);
+      double apart = -HUGE_VAL;
+      for (const Vec2& n : m.facets) apart = std::max(apart, dot(n, q[i] - q[j]));
+      if (!decided && m.spacing - apart > 1e-9) out.push_back({m.spacing - apart, i, j});
+    }
+  return out;
+}
+
+void expect_same_pairs(const std::vector<detail::PairViolation>& got,
+                       const std::vector<detail::PairViolation>& want) {
+  ASSERT_EQ(got.size(), want.size());
+  for (size_t p = 0; p < got.size(); ++p) {
+    EXPECT_EQ(got[p].i, want[p].i);
+    EXPECT_EQ(got[p].j, want[p].j);
+    EXPECT_EQ(got[p].amount, want[p].amount);
+  }
+}
+
 TEST(SearchParts, ClosePairsAreEveryViolatedPair) {
   Rng rng(41);
   int found = 0;
   for (int k : {3, 4, 5, 8, 16, 2}) {
-    for (int t = 0; t < 20; ++t) {
+    for (int t = 0; t < 22; ++t) {
       SCOPED_TRACE("facets " + std::to_string(k) + " trial " + std::to_string(t));
       detail::Model m;
       m.n = 60;
@@ -359,28 +385,17 @@ TEST(SearchParts, ClosePairsAreEveryViolatedPair) {
         if (i % 11 == 2) q[i] = q[i - 1] + Vec2{m.spacing / std::cos(M_PI / std::max(k, 3)), 0};
         if (i % 13 == 3) q[i] = q[i - 1] + Vec2{m.spacing - 2e-9, 1e-3};  // just violated
       }
+      // Trials 20 and 21: a failed LP's point, NaN or infinite, cannot be sorted by.
+      if (t == 20) q[17].x = std::nan("");
+      if (t == 21) q[17].x = HUGE_VAL;
       std::vector<detail::Decision> dec;
       for (int d = 0; d < 10; ++d) {
         const int i = static_cast<int>(rng.uniform_int(0, m.n - 2));
         const int j = static_cast<int>(rng.uniform_int(i + 1, m.n - 1));
         dec.push_back({detail::Decision::kSpacing, i, j, 0});
       }
-      std::vector<std::tuple<int, int, double>> brute;
-      for (int i = 0; i < m.n; ++i)
-        for (int j = i + 1; j < m.n; ++j) {
-          bool decided = false;
-          for (const detail::Decision& d : dec) decided = decided || (d.i == i && d.j == j);
-          double apart = -HUGE_VAL;
-          for (const Vec2& n : m.facets) apart = std::max(apart, dot(n, q[i] - q[j]));
-          if (!decided && m.spacing - apart > 1e-9) brute.emplace_back(i, j, m.spacing - apart);
-        }
       const std::vector<detail::PairViolation> got = detail::close_pairs(m, dec, q, 1e-9);
-      ASSERT_EQ(got.size(), brute.size());
-      for (size_t p = 0; p < got.size(); ++p) {
-        EXPECT_EQ(got[p].i, std::get<0>(brute[p]));
-        EXPECT_EQ(got[p].j, std::get<1>(brute[p]));
-        EXPECT_EQ(got[p].amount, std::get<2>(brute[p]));
-      }
+      expect_same_pairs(got, all_violated_pairs(m, dec, q));
       found += static_cast<int>(got.size());
     }
   }
