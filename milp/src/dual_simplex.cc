@@ -125,43 +125,9 @@ class Solver {
         return res;
       }
       if (!primal_valid_) compute_primal();  // after the flips: statuses final for this pass
-      // Leaving row: largest infeasibility relative to the dual steepest-edge weight
-      // ||e_p^T B^-1||^2, computed exactly (the basis is tiny).
-      int leave = -1;
-      double best = 0, sigma = 0;
-      for (int r = 0; r < m_; ++r) {
-        const int v = head_[r];
-        double infeas = 0, sg = 0;
-        if (xb_[r] < lo_[v] - s_.primal_feasibility_tolerance) {
-          infeas = lo_[v] - xb_[r];
-          sg = 1;
-        } else if (xb_[r] > hi_[v] + s_.primal_feasibility_tolerance) {
-          infeas = xb_[r] - hi_[v];
-          sg = -1;
-        }
-        if (sg == 0) continue;
-        const double score = infeas * infeas / binv_.row(r).squaredNorm();
-        if (score > best) {
-          best = score;
-          leave = r;
-          sigma = sg;
-        }
-      }
-      // Clean-up: a fixed variable (an equality row's logical) left basic at a value within
-      // tolerance of its bound is pivoted out, so that the final basis enforces every equality
-      // when it is solved exactly. Each such pivot lowers the number of basic fixed variables.
+      double sigma = 0;
       bool cleanup = false;
-      if (leave < 0) {
-        for (int r = 0; r < m_; ++r) {
-          const int v = head_[r];
-          if (lo_[v] == hi_[v] && !stuck_[v]) {
-            leave = r;
-            sigma = xb_[r] < lo_[v] ? 1 : -1;
-            cleanup = true;
-            break;
-          }
-        }
-      }
+      const int leave = choose_leaving(&sigma, &cleanup);
       if (leave < 0) {
         finish(&res);
         res.status = LpStatus::kOptimal;
@@ -173,94 +139,23 @@ class Solver {
         return res;
       }
       rho_ = binv_.row(leave).transpose();
-      const Eigen::VectorXd& rho = rho_;
-      // Harris two-pass ratio test over the nonbasic, non-fixed variables (alpha_ is kept for
-      // the fixed ones too: the pivot's update of the reduced costs needs it).
-      alpha_.assign(n_ + m_, 0.0);
-      double theta_max = HUGE_VAL;
-      for (int j = 0; j < n_ + m_; ++j) {
-        if (status_[j] == VarStatus::kBasic) continue;
-        const double a = sigma * column_dot(rho, j);
-        alpha_[j] = a;
-        if (lo_[j] == hi_[j]) continue;
-        double dj;
-        if (status_[j] == VarStatus::kAtLower) {
-          if (a >= -s_.pivot_tolerance) continue;
-          dj = d_[j];
-        } else {
-          if (a <= s_.pivot_tolerance) continue;
-          dj = -d_[j];
-        }
-        theta_max = std::min(theta_max, (dj + s_.dual_feasibility_tolerance) / std::fabs(a));
-      }
-      if (theta_max == HUGE_VAL && cleanup) {
+      bool unbounded = false;
+      const int enter = ratio_test(sigma, &unbounded);
+      if (unbounded && cleanup) {
         stuck_[head_[leave]] = 1;
         continue;
       }
-      if (theta_max == HUGE_VAL) {
+      if (unbounded) {
         // Dual unbounded: the row is a Farkas certificate of primal infeasibility.
         finish(&res);
-        res.row_dual = rho * sigma;
+        res.row_dual = rho_ * sigma;
         res.status = LpStatus::kInfeasible;
         return res;
       }
-      int enter = -1;
-      double best_alpha = 0;
-      for (int j = 0; j < n_ + m_; ++j) {
-        if (status_[j] == VarStatus::kBasic || lo_[j] == hi_[j]) continue;
-        const double a = alpha_[j];
-        double dj;
-        if (status_[j] == VarStatus::kAtLower) {
-          if (a >= -s_.pivot_tolerance) continue;
-          dj = d_[j];
-        } else {
-          if (a <= s_.pivot_tolerance) continue;
-          dj = -d_[j];
-        }
-        if (std::max(dj, 0.0) / std::fabs(a) <= theta_max && std::fabs(a) > best_alpha) {
-          best_alpha = std::fabs(a);
-          enter = j;
-        }
-      }
-      if (enter < 0) {
+      if (enter < 0 || !pivot(leave, enter, sigma)) {
         res.status = LpStatus::kNumericalTrouble;
         return res;
       }
-      // Pivot: the leaving variable goes to the bound it violated.
-      const int leaving_var = head_[leave];
-      ftran(enter, &aq_);
-      const double piv = aq_[leave];
-      if (std::fabs(piv) < s_.pivot_tolerance) {
-        res.status = LpStatus::kNumericalTrouble;
-        return res;
-      }
-      // Duals: y += sigma (d_q / alpha_q) rho, so d_j -= (d_q / alpha_q) alpha_j, which zeroes
-      // the entering one and gives the leaving variable -sigma d_q / alpha_q (row leave of
-      // B^-1 [A | -I] is 1 there).
-      const double dual_step = d_[enter] / alpha_[enter];
-      y_ += (sigma * dual_step) * rho;
-      for (int j = 0; j < n_ + m_; ++j)
-        if (status_[j] != VarStatus::kBasic) d_[j] -= dual_step * alpha_[j];
-      d_[enter] = 0.0;
-      d_[leaving_var] = -sigma * dual_step;
-      // x_B: the entering variable moves by t from its bound, x_B by -t aq, until the leaving
-      // one reaches the bound it violated.
-      const double target = sigma > 0 ? lo_[leaving_var] : hi_[leaving_var];
-      const double primal_step = (xb_[leave] - target) / piv;
-      const double entering_value = value(enter) + primal_step;
-      xb_ -= primal_step * aq_;
-      xb_[leave] = entering_value;
-      status_[leaving_var] = sigma > 0 ? VarStatus::kAtLower : VarStatus::kAtUpper;
-      status_[enter] = VarStatus::kBasic;
-      head_[leave] = enter;
-      // B^-1 <- B^-1 - (aq - e_leave) prow with prow = row leave / piv: a rank-one update,
-      // column by column (B^-1 is column-major), skipping the columns where prow is zero (the
-      // row of a basic logical has entries only in the k columns of the tight rows and its own;
-      // the skipped entries would change by exactly 0, so the result is the same to the bit).
-      prow_ = binv_.row(leave) / piv;
-      aq_[leave] -= 1.0;
-      for (int c = 0; c < m_; ++c)
-        if (prow_[c] != 0.0) binv_.col(c) -= prow_[c] * aq_;
       ++since_refactor;
     }
   }
@@ -282,6 +177,130 @@ class Solver {
   }
 
  private:
+  // Leaving row: the largest infeasibility relative to the dual steepest-edge weight
+  // ||e_p^T B^-1||^2, computed exactly (the basis is tiny); *sigma is +1 when the basic value is
+  // below its lower bound, -1 above its upper one. -1 when x_B is feasible and no clean-up is due.
+  int choose_leaving(double* sigma, bool* cleanup) const {
+    int leave = -1;
+    double best = 0;
+    for (int r = 0; r < m_; ++r) {
+      const int v = head_[r];
+      double infeas = 0, sg = 0;
+      if (xb_[r] < lo_[v] - s_.primal_feasibility_tolerance) {
+        infeas = lo_[v] - xb_[r];
+        sg = 1;
+      } else if (xb_[r] > hi_[v] + s_.primal_feasibility_tolerance) {
+        infeas = xb_[r] - hi_[v];
+        sg = -1;
+      }
+      if (sg == 0) continue;
+      const double score = infeas * infeas / binv_.row(r).squaredNorm();
+      if (score > best) {
+        best = score;
+        leave = r;
+        *sigma = sg;
+      }
+    }
+    // Clean-up: a fixed variable (an equality row's logical) left basic at a value within
+    // tolerance of its bound is pivoted out, so that the final basis enforces every equality
+    // when it is solved exactly. Each such pivot lowers the number of basic fixed variables.
+    if (leave < 0) {
+      for (int r = 0; r < m_; ++r) {
+        const int v = head_[r];
+        if (lo_[v] == hi_[v] && !stuck_[v]) {
+          *sigma = xb_[r] < lo_[v] ? 1 : -1;
+          *cleanup = true;
+          return r;
+        }
+      }
+    }
+    return leave;
+  }
+
+  // Whether nonbasic variable j, with entry a of the pivot row (times sigma), limits the dual
+  // step (its reduced cost moves towards the wrong sign); *dj is that reduced cost, signed so
+  // that it is >= 0 when dual feasible.
+  bool bounds_dual_step(int j, double a, double* dj) const {
+    if (status_[j] == VarStatus::kAtLower) {
+      if (a >= -s_.pivot_tolerance) return false;
+      *dj = d_[j];
+    } else {
+      if (a <= s_.pivot_tolerance) return false;
+      *dj = -d_[j];
+    }
+    return true;
+  }
+
+  // Harris two-pass ratio test on the pivot row rho_ (sign sigma) over the nonbasic, non-fixed
+  // variables: the entering variable, -1 when none qualifies (*unbounded when no variable
+  // bounds the dual step). alpha_ is kept for the fixed ones too: the pivot's update of the
+  // reduced costs needs it.
+  int ratio_test(double sigma, bool* unbounded) {
+    alpha_.assign(n_ + m_, 0.0);
+    double theta_max = HUGE_VAL;
+    for (int j = 0; j < n_ + m_; ++j) {
+      if (status_[j] == VarStatus::kBasic) continue;
+      const double a = sigma * column_dot(rho_, j);
+      alpha_[j] = a;
+      double dj;
+      if (lo_[j] == hi_[j] || !bounds_dual_step(j, a, &dj)) continue;
+      theta_max = std::min(theta_max, (dj + s_.dual_feasibility_tolerance) / std::fabs(a));
+    }
+    *unbounded = theta_max == HUGE_VAL;
+    if (*unbounded) return -1;
+    int enter = -1;
+    double best_alpha = 0;
+    for (int j = 0; j < n_ + m_; ++j) {
+      if (status_[j] == VarStatus::kBasic || lo_[j] == hi_[j]) continue;
+      const double a = alpha_[j];
+      double dj;
+      if (!bounds_dual_step(j, a, &dj)) continue;
+      if (std::max(dj, 0.0) / std::fabs(a) <= theta_max && std::fabs(a) > best_alpha) {
+        best_alpha = std::fabs(a);
+        enter = j;
+      }
+    }
+    return enter;
+  }
+
+  // The pivot of row leave (pivot row rho_, sign sigma) and variable enter: the leaving
+  // variable goes to the bound it violated; y, d, x_B and B^-1 follow. False when the pivot
+  // element is below the pivot tolerance (nothing changed then).
+  bool pivot(int leave, int enter, double sigma) {
+    const int leaving_var = head_[leave];
+    ftran(enter, &aq_);
+    const double piv = aq_[leave];
+    if (std::fabs(piv) < s_.pivot_tolerance) return false;
+    // Duals: y += sigma (d_q / alpha_q) rho, so d_j -= (d_q / alpha_q) alpha_j, which zeroes
+    // the entering one and gives the leaving variable -sigma d_q / alpha_q (row leave of
+    // B^-1 [A | -I] is 1 there).
+    const double dual_step = d_[enter] / alpha_[enter];
+    y_ += (sigma * dual_step) * rho_;
+    for (int j = 0; j < n_ + m_; ++j)
+      if (status_[j] != VarStatus::kBasic) d_[j] -= dual_step * alpha_[j];
+    d_[enter] = 0.0;
+    d_[leaving_var] = -sigma * dual_step;
+    // x_B: the entering variable moves by t from its bound, x_B by -t aq, until the leaving
+    // one reaches the bound it violated.
+    const double target = sigma > 0 ? lo_[leaving_var] : hi_[leaving_var];
+    const double primal_step = (xb_[leave] - target) / piv;
+    const double entering_value = value(enter) + primal_step;
+    xb_ -= primal_step * aq_;
+    xb_[leave] = entering_value;
+    status_[leaving_var] = sigma > 0 ? VarStatus::kAtLower : VarStatus::kAtUpper;
+    status_[enter] = VarStatus::kBasic;
+    head_[leave] = enter;
+    // B^-1 <- B^-1 - (aq - e_leave) prow with prow = row leave / piv: a rank-one update,
+    // column by column (B^-1 is column-major), skipping the columns where prow is zero (the
+    // row of a basic logical has entries only in the k columns of the tight rows and its own;
+    // the skipped entries would change by exactly 0, so the result is the same to the bit).
+    prow_ = binv_.row(leave) / piv;
+    aq_[leave] -= 1.0;
+    for (int c = 0; c < m_; ++c)
+      if (prow_[c] != 0.0) binv_.col(c) -= prow_[c] * aq_;
+    return true;
+  }
+
   // out = B^-1 a_j (a_j the column of variable j in [A | -I]).
   void ftran(int j, Eigen::VectorXd* out) const {
     if (j >= n_) {
