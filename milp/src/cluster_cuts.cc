@@ -5,6 +5,7 @@
 #include <map>
 #include <queue>
 #include <tuple>
+#include <utility>
 
 #include "branching.h"
 #include "exact.h"
@@ -254,16 +255,18 @@ bool row_violated(double z, double value) { return z > value + 1e-7 * (1 + std::
 bool violated_row(ClusterBounds& zc, const Model& m, const std::vector<int>& c, Vec2 lambda,
                   const Eigen::VectorXd& x, ClusterCut* cut, std::vector<Vec2>* guide,
                   bool give_up = false) {
-  auto violated = [&](Vec2 lam, double z) { return row_violated(z, cluster_value(m, c, lam, x)); };
-  const ClusterBounds::Entry at =
-      zc.get(c, lambda, give_up ? cluster_value(m, c, lambda, x) : -HUGE_VAL);
-  *guide = at.best;
-  *cut = {c, lambda, at.z};
-  if (violated(lambda, at.z)) return true;
+  // The row at lam (x's value of its left side: the search's give-up point when give_up).
+  auto row_at = [&](Vec2 lam) {
+    const double at_x = cluster_value(m, c, lam, x);
+    const ClusterBounds::Entry e = zc.get(c, lam, give_up ? at_x : -HUGE_VAL);
+    *cut = {c, lam, e.z};
+    return std::make_pair(row_violated(e.z, at_x), e.best);
+  };
+  const auto [cuts, best] = row_at(lambda);
+  *guide = best;
+  if (cuts) return true;
   if (lambda.x == 0 && lambda.y == 0) return false;
-  const Vec2 half = lambda * 0.5;
-  *cut = {c, half, zc.get(c, half, give_up ? cluster_value(m, c, half, x) : -HUGE_VAL).z};
-  return violated(half, cut->rhs);
+  return row_at(lambda * 0.5).first;
 }
 
 // The contact groups of a formation q (see add_formation_cluster_cuts).

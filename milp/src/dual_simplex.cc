@@ -170,7 +170,7 @@ class Solver {
     out->basis = b;
     out->binv = binv_;
     out->rows = m_;
-    compute_duals();
+    compute_y();  // the children's start; their reduced costs are their own
     out->cost_basic = cb_;
     out->y = y_;
     return true;
@@ -460,10 +460,15 @@ class Solver {
   }
 
   void compute_duals() {
+    compute_y();
+    reduced_costs();
+  }
+
+  // c_B and y = B^-T c_B.
+  void compute_y() {
     cb_.resize(m_);
     for (int r = 0; r < m_; ++r) cb_[r] = cost_[head_[r]];
     y_.noalias() = binv_.transpose() * cb_;
-    reduced_costs();
   }
 
   // d = c - [A | -I]^T y on the nonbasic variables, 0 on the basic ones.
