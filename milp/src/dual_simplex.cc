@@ -480,21 +480,42 @@ class Solver {
 
   // Boxed nonbasic variables whose reduced cost has the wrong sign move to their other bound
   // (a bound flip keeps the basis dual feasible at no pivot). After a pivot this is rare (the
-  // ratio test keeps the reduced costs within tolerance), so a flip just marks x_B stale.
+  // ratio test keeps the reduced costs within tolerance), so a flip just marks x_B stale. A
+  // variable with one finite bound (a one-sided row's logical) cannot flip: its cost is shifted
+  // instead (shift_cost).
   bool fix_dual_infeasibilities() {
     for (int j = 0; j < n_ + m_; ++j) {
       if (status_[j] == VarStatus::kBasic) continue;
       if (status_[j] == VarStatus::kAtLower && d_[j] < -s_.dual_feasibility_tolerance) {
-        if (!std::isfinite(hi_[j])) return false;
+        if (!std::isfinite(hi_[j])) {
+          if (!shift_cost(j)) return false;
+          continue;
+        }
         status_[j] = VarStatus::kAtUpper;
       } else if (status_[j] == VarStatus::kAtUpper && d_[j] > s_.dual_feasibility_tolerance) {
-        if (!std::isfinite(lo_[j])) return false;
+        if (!std::isfinite(lo_[j])) {
+          if (!shift_cost(j)) return false;
+          continue;
+        }
         status_[j] = VarStatus::kAtLower;
       } else {
         continue;
       }
       if (lo_[j] != hi_[j]) primal_valid_ = false;
     }
+    return true;
+  }
+
+  // Shifts variable j's cost by -d_j, which makes its reduced cost 0, when |d_j| is within
+  // max_cost_shift: the rounding of the updates and of a refactor after a small pivot leaves a
+  // one-sided row's reduced cost a little past the dual tolerance, where no flip can mend it.
+  // The solve goes on with the shifted cost; finish() gives the original costs' objective and
+  // y. False for a larger d_j (the basis is not dual feasible: the solve fails).
+  bool shift_cost(int j) {
+    if (!(std::fabs(d_[j]) <= s_.max_cost_shift)) return false;
+    cost_[j] -= d_[j];
+    d_[j] = 0.0;
+    shifted_ = true;
     return true;
   }
 
@@ -523,6 +544,11 @@ class Solver {
     for (int r = 0; r < m_; ++r)
       if (head_[r] < n_) res->x[head_[r]] = xb_[r];
     res->objective = p_.cost.dot(res->x);
+    if (shifted_) {  // y of the final basis under the original costs
+      cost_.head(n_) = p_.cost;
+      cost_.tail(m_).setZero();
+      compute_y();
+    }
     res->row_dual = y_;
     res->basis = status_;
   }
@@ -552,6 +578,7 @@ class Solver {
   // x_B is that of the current basis and statuses once compute_primal has run (pivots update
   // it; a refactor or a bound flip clears it).
   bool primal_valid_ = false;
+  bool shifted_ = false;  // some cost_ shifted (shift_cost)
   // factor(): positions of basic columns, rows of nonbasic logicals, the basic logicals' rows,
   // and the position of a row in r1_ (-1 if none).
   std::vector<int>&sp_ = w_.sp, &r1_ = w_.r1;

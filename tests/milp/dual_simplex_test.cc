@@ -4,6 +4,10 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <string>
 
 #include "formbench/lib/random.h"
 #include "formbench/milp/dual_simplex.h"
@@ -228,6 +232,68 @@ TEST(DualSimplex, ASingularWarmBasisFallsBackToTheSlackBasis) {
       EXPECT_NEAR(w.objective, cold.objective, 1e-9);
       expect_kkt(p, w);
     }
+  }
+}
+
+// An LP of tests/milp/data (format in the files' header), dense and by columns; *reference is
+// the HiGHS optimum the header states.
+LpProblem read_lp_fixture(const std::string& name, double* reference) {
+  std::ifstream in(std::string(FORMBENCH_SOURCE_DIR) + "/tests/milp/data/" + name);
+  EXPECT_TRUE(in) << name;
+  std::string line, text;
+  const std::string key = "optimum: ";
+  while (std::getline(in, line)) {
+    if (line.rfind('#', 0) != 0) {
+      text += line + '\n';
+    } else if (const size_t at = line.find(key); at != std::string::npos) {
+      *reference = std::strtod(line.c_str() + at + key.size(), nullptr);
+    }
+  }
+  std::istringstream s(text);
+  auto num = [&s] {  // strtod reads "inf" and "-inf"
+    std::string t;
+    s >> t;
+    return std::strtod(t.c_str(), nullptr);
+  };
+  int rows = 0, cols = 0, nonzeros = 0;
+  s >> rows >> cols >> nonzeros;
+  LpProblem p;
+  p.a = Eigen::MatrixXd::Zero(rows, cols);
+  for (int k = 0; k < nonzeros; ++k) {
+    int r = 0, c = 0;
+    s >> r >> c;
+    p.a(r, c) = num();
+  }
+  p.cost.resize(cols);
+  p.col_lower.resize(cols);
+  p.col_upper.resize(cols);
+  for (int c = 0; c < cols; ++c) {
+    p.cost[c] = num();
+    p.col_lower[c] = num();
+    p.col_upper[c] = num();
+  }
+  p.row_lower.resize(rows);
+  p.row_upper.resize(rows);
+  for (int r = 0; r < rows; ++r) {
+    p.row_lower[r] = num();
+    p.row_upper[r] = num();
+  }
+  EXPECT_TRUE(s) << name << ": truncated";
+  return p;
+}
+
+// Node LPs of a scene on which the dual simplex once failed warm and cold: a reduced cost of a
+// one-sided row's logical came out just past the dual tolerance on the wrong side, where no
+// bound flip can mend it.
+TEST(DualSimplex, NodeLpsWithUnflippableDualInfeasibilitiesAreSolved) {
+  for (const std::string name : {"scene20_seed14_node_lp_0.txt", "scene20_seed14_node_lp_1.txt"}) {
+    SCOPED_TRACE(name);
+    double highs = HUGE_VAL;
+    const LpProblem p = read_lp_fixture(name, &highs);
+    ASSERT_EQ(p.num_rows() > 100 && p.num_cols() == 80 && std::isfinite(highs), true);
+    const LpResult r = solve_lp(p, nullptr);
+    expect_kkt(p, r);
+    EXPECT_NEAR(r.objective, highs, 1e-7);
   }
 }
 

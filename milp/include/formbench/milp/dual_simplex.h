@@ -16,9 +16,14 @@ namespace formbench::milp {
 struct LpSettings {
   double primal_feasibility_tolerance = 1e-9;  // a basic value may leave its bounds by this much
   double dual_feasibility_tolerance = 1e-9;    // a reduced cost may have the wrong sign by this
-  double pivot_tolerance = 1e-9;               // smallest |alpha| accepted in the ratio test
-  int max_iterations = 20000;                  // per solve; then kIterationLimit
-  int refactor_interval = 40;                  // recompute B^-1 by LU every this many pivots
+  // Smallest |alpha| accepted in the ratio test. 1e-9 let a pivot on 5.9e-9 through, after
+  // which B^-1 was garbage (tests/milp/data/scene20_seed14_node_lp_1.txt).
+  double pivot_tolerance = 1e-7;
+  // Largest cost shift that mends a wrong-signed reduced cost no bound flip can (a one-sided
+  // row's logical); past it the solve fails (kNumericalTrouble).
+  double max_cost_shift = 1e-6;
+  int max_iterations = 20000;  // per solve; then kIterationLimit
+  int refactor_interval = 40;  // recompute B^-1 by LU every this many pivots
 };
 
 // The default settings (the values above), for symmetry with the MILP settings.
@@ -59,10 +64,13 @@ using Basis = std::vector<VarStatus>;
 
 struct LpResult {
   LpStatus status = LpStatus::kNumericalTrouble;
-  double objective = 0;      // c^T x when optimal
-  Eigen::VectorXd x;         // column values
-  Eigen::VectorXd row_dual;  // y with c - A^T y = reduced costs (optimal), or a Farkas ray
-  Basis basis;               // final basis (columns, then rows)
+  double objective = 0;  // c^T x when optimal
+  Eigen::VectorXd x;     // column values
+  // y with c - A^T y = reduced costs (optimal), or a Farkas ray. When the solve shifted costs
+  // (LpSettings::max_cost_shift), y is the final basis's under the original costs, so a
+  // one-sided row's entry may have the wrong sign by up to the shift.
+  Eigen::VectorXd row_dual;
+  Basis basis;  // final basis (columns, then rows)
   int iterations = 0;
 };
 
