@@ -486,4 +486,26 @@ LpData<T> build_lp(const Model& m, const std::vector<Decision>& decisions, T mar
   return lp;
 }
 
+// The LP of decisions whose first parent_decisions entries are the decisions parent was built
+// for (build_lp at margin 0), from parent's rows (copied) and the other decisions' rows; the
+// columns are built again (their bounds depend on every decision). The same LP as
+// build_lp(m, decisions), to the bit, for the children of a node without building its rows
+// once per child.
+template <class T>
+LpData<T> extend_lp(const Model& m, const LpData<T>& parent, const std::vector<Decision>& decisions,
+                    size_t parent_decisions) {
+  LpData<T> lp;
+  lp.cols = 4 * m.n;
+  add_columns(m, decisions, T(0), &lp);
+  lp.rows = parent.rows;
+  lp.row_lo = parent.row_lo;
+  lp.row_hi = parent.row_hi;
+  lp.row_lo_inf = parent.row_lo_inf;
+  lp.row_hi_inf = parent.row_hi_inf;
+  const std::vector<Decision> added(decisions.begin() + static_cast<long>(parent_decisions),
+                                    decisions.end());
+  add_decision_rows(m, added, T(0), &lp);
+  return lp;
+}
+
 }  // namespace formbench::milp::detail

@@ -47,7 +47,13 @@ std::vector<Vec2> targets_of(const Model& m, const Eigen::VectorXd& x) {
 LpStatus solve_node_lp(const Model& m, const std::vector<Decision>& dec, const Basis* parent,
                        int parent_rows, const LpSettings& lps, LpResult* out, int* rows,
                        long* iterations, const BasisFactor* factor) {
-  const LpData<double> data = build_lp<double>(m, dec);
+  return solve_node_lp(build_lp<double>(m, dec), parent, parent_rows, lps, out, rows, iterations,
+                       factor);
+}
+
+LpStatus solve_node_lp(const LpData<double>& data, const Basis* parent, int parent_rows,
+                       const LpSettings& lps, LpResult* out, int* rows, long* iterations,
+                       const BasisFactor* factor) {
   *rows = static_cast<int>(data.rows.size());
   if (data.empty) {
     out->status = LpStatus::kInfeasible;
@@ -69,7 +75,11 @@ LpStatus solve_node_lp(const Model& m, const std::vector<Decision>& dec, const B
 
 bool factor_node(const Model& m, const std::vector<Decision>& dec, const Basis& basis,
                  const LpSettings& lps, BasisFactor* out) {
-  const LpData<double> data = build_lp<double>(m, dec);
+  return factor_node(build_lp<double>(m, dec), basis, lps, out);
+}
+
+bool factor_node(const LpData<double>& data, const Basis& basis, const LpSettings& lps,
+                 BasisFactor* out) {
   if (data.empty) return false;
   return factor_basis(to_problem(data), basis, lps, out);
 }

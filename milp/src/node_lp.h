@@ -26,9 +26,16 @@ LpStatus solve_node_lp(const Model& m, const std::vector<Decision>& dec, const B
                        int parent_rows, const LpSettings& lps, LpResult* out, int* rows,
                        long* iterations, const BasisFactor* factor = nullptr);
 
-// The factored basis of the node LP of decisions dec (false: singular), to solve its
-// children from.
+// The same on the node LP already built (build_lp or extend_lp).
+LpStatus solve_node_lp(const LpData<double>& data, const Basis* parent, int parent_rows,
+                       const LpSettings& lps, LpResult* out, int* rows, long* iterations,
+                       const BasisFactor* factor = nullptr);
+
+// The factored basis of the node LP of decisions dec (false: singular or an empty box), to
+// solve its children from; the second form on the LP already built.
 bool factor_node(const Model& m, const std::vector<Decision>& dec, const Basis& basis,
                  const LpSettings& lps, BasisFactor* out);
+bool factor_node(const LpData<double>& data, const Basis& basis, const LpSettings& lps,
+                 BasisFactor* out);
 
 }  // namespace formbench::milp::detail

@@ -22,6 +22,7 @@
 #include "milp/src/cluster_cuts.h"
 #include "milp/src/lattice.h"
 #include "milp/src/model.h"
+#include "milp/src/node_lp.h"
 #include "milp/src/symmetry.h"
 #include "tests/milp/feasibility_checker_test_helper.h"
 
@@ -400,6 +401,73 @@ TEST(SearchParts, ClosePairsAreEveryViolatedPair) {
     }
   }
   EXPECT_GT(found, 1000);
+}
+
+void expect_same_lp(const detail::LpData<double>& a, const detail::LpData<double>& b) {
+  ASSERT_EQ(a.cols, b.cols);
+  EXPECT_EQ(a.col_lo, b.col_lo);
+  EXPECT_EQ(a.col_hi, b.col_hi);
+  EXPECT_EQ(a.col_cost, b.col_cost);
+  EXPECT_EQ(a.offset, b.offset);
+  EXPECT_EQ(a.empty, b.empty);
+  ASSERT_EQ(a.rows.size(), b.rows.size());
+  for (size_t r = 0; r < a.rows.size(); ++r)
+    EXPECT_TRUE(std::equal(a.rows[r].begin(), a.rows[r].end(), b.rows[r].begin(), b.rows[r].end()))
+        << "row " << r;
+  EXPECT_EQ(a.row_lo, b.row_lo);
+  EXPECT_EQ(a.row_hi, b.row_hi);
+  EXPECT_EQ(a.row_lo_inf, b.row_lo_inf);
+  EXPECT_EQ(a.row_hi_inf, b.row_hi_inf);
+}
+
+// A child's LP extended from its parent's (extend_lp: the parent's rows copied, the child's
+// decisions' rows appended, the columns built again) is the LP build_lp builds whole, to the
+// bit: along random dives on rectangle unions, stars with cavities (outer-piece and hole-edge
+// decisions) and E scenes, every child of every branching, with a column bound among the
+// decisions now and then and one or two decisions added.
+TEST(SearchParts, ExtendedLpsAreTheLpsBuiltWhole) {
+  Rng rng(43);
+  int children = 0, empty = 0, kinds_seen[5] = {0, 0, 0, 0, 0};
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    for (const Instance& inst : {benchmark_instance(InstanceShape::kRectangles, 10, seed),
+                                 benchmark_instance(InstanceShape::kStar, 10, seed),
+                                 e_scene(static_cast<Env>(1 + seed % 5), 10, seed)}) {
+      const detail::Model m = detail::make_model(inst);
+      for (int dive = 0; dive < 4; ++dive) {
+        std::vector<detail::Decision> dec;
+        for (int depth = 0; depth < 25; ++depth) {
+          const detail::LpData<double> parent = detail::build_lp<double>(m, dec);
+          LpResult lp;
+          int rows = 0;
+          long it = 0;
+          if (detail::solve_node_lp(parent, nullptr, 0, default_lp_settings(), &lp, &rows, &it) !=
+              LpStatus::kOptimal)
+            break;
+          const detail::Branching b =
+              detail::find_violation(m, dec, detail::targets_of(m, lp.x), 1e-9);
+          if (b.i < 0) break;
+          const std::vector<detail::Decision> ch = detail::children_of(m, b);
+          for (const detail::Decision& c : ch) {
+            std::vector<detail::Decision> cdec = dec;
+            cdec.push_back(c);
+            if (rng.uniform() < 0.3)  // a column bound as the reduced-cost tightening adds
+              cdec.push_back({detail::Decision::kColumnBound,
+                              static_cast<int>(rng.uniform_int(0, 4 * m.n - 1)),
+                              static_cast<int>(rng.uniform_int(0, 1)), 0, rng.uniform(0, 0.3)});
+            const detail::LpData<double> whole = detail::build_lp<double>(m, cdec);
+            expect_same_lp(detail::extend_lp(m, parent, cdec, dec.size()), whole);
+            ++children;
+            empty += whole.empty;
+            for (size_t d = dec.size(); d < cdec.size(); ++d) ++kinds_seen[cdec[d].kind];
+          }
+          dec.push_back(ch[static_cast<size_t>(rng.uniform_int(0, ch.size() - 1))]);
+        }
+      }
+    }
+  }
+  EXPECT_GT(children, 500);
+  EXPECT_GT(empty, 0);
+  for (int k = 0; k < 5; ++k) EXPECT_GT(kinds_seen[k], 0) << "decision kind " << k;
 }
 
 TEST(SearchParts, SymmetryOrderIsTheCheapestPermutation) {
