@@ -30,7 +30,7 @@ const std::vector<OptionInfo>& settings_table() {
        64.0, 4.0, &Settings::spacing_facets},
       {"strong-branching",
        "region and spacing candidates (each) tried by strong branching at each node (1: none)", 1.0,
-       100.0, 4.0, &Settings::strong_branching_candidates},
+       100.0, 8.0, &Settings::strong_branching_candidates},
       {"branching-reliability",
        "strong-branching candidates solved at this many nodes are scored by their pseudocosts "
        "(0: strong branching always), an integer",

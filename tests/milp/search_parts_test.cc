@@ -707,8 +707,12 @@ TEST(SearchParts, IncumbentClusterCutsKeepTheCertifiedOptimum) {
 // nodes, and not without them.
 TEST(SearchParts, IncumbentClusterCutsCloseTheOpenStar) {
   const Instance inst = benchmark_instance(InstanceShape::kStar, 20, 1);
-  Settings on = default_settings(), off = on;
-  on.node_limit = off.node_limit = 20000;
+  Settings on = default_settings();
+  // At 4 strong-branching candidates the tree alone stays open; at the default 8 it proves
+  // this star without the incumbent cuts too (4798 nodes, 1107 with them).
+  on.strong_branching_candidates = 4;
+  on.node_limit = 20000;
+  Settings off = on;
   off.incumbent_cluster_cuts = 0;
   const FormationResult a = closest_balanced_formation(inst, on);
   const FormationResult b = closest_balanced_formation(inst, off);

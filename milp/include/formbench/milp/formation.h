@@ -36,8 +36,8 @@ struct Settings {
   // Strong branching: at every node, up to this many region candidates (robots outside F) and
   // as many spacing candidates (most violated pairs) are tried, all children's LPs solved, and
   // the one with the fewest estimated open subtrees is taken (branching.h). 1 turns it off. An
-  // integer.
-  double strong_branching_candidates = 4;
+  // integer. 8 (was 4; session 10): scene N = 20 seeds 1-20 proven in 10 s 13 -> 16/20.
+  double strong_branching_candidates = 8;
   // Reliability branching: a strong-branching candidate (a robot's region split, a pair's spacing
   // split) whose children have been solved at this many nodes is scored from their mean bound
   // rises per unit of violation (pseudocosts) instead of solving its children again. 0: every
