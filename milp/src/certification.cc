@@ -10,8 +10,9 @@ namespace formbench::milp::detail {
 void close_leaf(SearchState& st, const std::vector<Decision>& dec, const Eigen::VectorXd& dual,
                 bool infeasible) {
   if (!st.s.certify) return;
-  const double b =
-      infeasible ? safe_infeasibility(st.model, dec, dual) : safe_bound(st.model, dec, dual);
+  const LpData<Interval>* fixed = st.interval_rows.rows(st.model);
+  const double b = infeasible ? safe_infeasibility(st.model, dec, dual, fixed)
+                              : safe_bound(st.model, dec, dual, fixed);
   st.safe_bound = std::min(st.safe_bound, b);
 }
 

@@ -1,5 +1,6 @@
 #include "exact.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include <gmpxx.h>
@@ -168,6 +169,33 @@ IntervalBound interval_bound(const Model& m, const std::vector<Decision>& decisi
   out.col_hi = std::move(lp.col_hi);
   out.ok = !undecided;
   return out;
+}
+
+const LpData<Interval>* IntervalRowsCache::rows(const Model& m) {
+  auto same_order = [](const OrderRow& a, const OrderRow& b) {
+    return a.lo == b.lo && a.hi == b.hi && a.c == b.c;
+  };
+  auto same_cut = [](const ClusterCut& a, const ClusterCut& b) {
+    return a.robots == b.robots && a.lambda.x == b.lambda.x && a.lambda.y == b.lambda.y &&
+           a.rhs == b.rhs;
+  };
+  const bool same = built_ && centroid_rows_ == m.centroid_rows && hull_cuts_ == m.hull_cuts &&
+                    std::equal(order_rows_.begin(), order_rows_.end(), m.order_rows.begin(),
+                               m.order_rows.end(), same_order) &&
+                    std::equal(cluster_cuts_.begin(), cluster_cuts_.end(), m.cluster_cuts.begin(),
+                               m.cluster_cuts.end(), same_cut);
+  if (!same) {
+    bool& undecided = IntervalFlag::undecided();
+    undecided = false;
+    rows_ = node_independent_rows<Interval>(m);
+    decided_ = !undecided;
+    built_ = true;
+    centroid_rows_ = m.centroid_rows;
+    order_rows_ = m.order_rows;
+    hull_cuts_ = m.hull_cuts;
+    cluster_cuts_ = m.cluster_cuts;
+  }
+  return decided_ ? &rows_ : nullptr;
 }
 
 double safe_bound(const Model& m, const std::vector<Decision>& decisions,

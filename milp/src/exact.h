@@ -25,6 +25,23 @@ namespace formbench::milp::detail {
 double safe_bound(const Model& m, const std::vector<Decision>& decisions,
                   const Eigen::VectorXd& row_dual, const LpData<Interval>* fixed_rows = nullptr);
 
+// node_independent_rows<Interval>(m) for the closed leaves of one search, built again only when
+// the rows it holds have changed: the model's order rows, hull cuts and cluster cuts (compared
+// by value: a search sets, appends and clears them) or its centroid-row switch; the rest of the
+// model (geometry, anchors) is fixed per search. rows() is nullptr when the intervals could not
+// decide a comparison while building them (then every bound builds its own rows).
+class IntervalRowsCache {
+ public:
+  const LpData<Interval>* rows(const Model& m);
+
+ private:
+  bool built_ = false, decided_ = false, centroid_rows_ = true;
+  std::vector<OrderRow> order_rows_;
+  std::vector<std::pair<int, int>> hull_cuts_;
+  std::vector<ClusterCut> cluster_cuts_;
+  LpData<Interval> rows_;
+};
+
 // safe_bound and safe_infeasibility try interval_bound / interval_infeasible first and use the
 // rational versions below only when the intervals cannot decide.
 double rational_safe_bound(const Model& m, const std::vector<Decision>& decisions,

@@ -18,6 +18,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include "exact.h"
 #include "formbench/milp/formation.h"
 #include "model.h"
 
@@ -84,6 +85,8 @@ struct SearchState {
   std::vector<std::unique_ptr<OpenNode>> open;
   Incumbent incumbent;
   double safe_bound = HUGE_VAL;  // minimum of the closed leaves' safe bounds
+  IntervalRowsCache
+      interval_rows;  // the rows of the closed leaves' interval LPs no decision changes
   long nodes = 0;
   long lp_iterations = 0;
   bool trouble = false;  // some node LP failed numerically

@@ -6,6 +6,7 @@
 #include <gmpxx.h>
 #include <gtest/gtest.h>
 
+#include <functional>
 #include <limits>
 #include <random>
 #include <vector>
@@ -198,6 +199,61 @@ TEST(Interval, NodeIndependentRowsKeptOnceGiveTheSameBounds) {
   }
   EXPECT_GT(bounds, 50);
   EXPECT_GT(rays, 0);
+}
+
+bool same_interval(const Interval& a, const Interval& b) {
+  return a.lo() == b.lo() && a.hi() == b.hi();
+}
+
+// The interval rows a search keeps for its closed leaves follow every change of the model's
+// rows: cluster cuts appended, cleared and replaced by as many others, order rows set, hull cuts
+// cut back, the centroid rows switched off; each time they are the rows built afresh.
+TEST(Interval, RowsCacheFollowsTheModelsRows) {
+  Model m = make_model(benchmark_instance(InstanceShape::kStar, 10, 2));
+  const size_t h = m.hull.size();
+  for (int i = 0; i < m.n; ++i)
+    for (size_t e = 0; e < h; ++e) m.hull_cuts.push_back({i, static_cast<int>(e)});
+  IntervalRowsCache cache;
+  const std::vector<std::function<void(Model*)>> changes = {
+      [](Model*) {},
+      [](Model* x) {
+        x->cluster_cuts.push_back({{0, 1}, {0.25, -0.5}, -1e3});
+      },
+      [](Model*) {},  // unchanged: the kept rows
+      [](Model* x) {
+        x->cluster_cuts.clear();
+        x->cluster_cuts.push_back({{2, 3}, {0.25, -0.5}, -1e3});  // as many, another robot set
+      },
+      [](Model* x) { x->cluster_cuts[0].rhs = -2e3; },
+      [](Model* x) { x->cluster_cuts[0].lambda.y = 0.5; },
+      [](Model* x) {
+        x->order_rows = {{0, 1, 0}, {2, 3, 1}};
+      },
+      [](Model* x) { x->order_rows[1].c = 0; },
+      [](Model* x) { x->hull_cuts.resize(x->hull_cuts.size() / 2); },
+      [](Model* x) { x->hull_cuts.back().second = 0; },
+      [](Model* x) { x->centroid_rows = false; },
+  };
+  for (size_t t = 0; t < changes.size(); ++t) {
+    SCOPED_TRACE("change " + std::to_string(t));
+    changes[t](&m);
+    const LpData<Interval>* kept = cache.rows(m);
+    ASSERT_NE(kept, nullptr);
+    const LpData<Interval> fresh = node_independent_rows<Interval>(m);
+    ASSERT_EQ(kept->rows.size(), fresh.rows.size());
+    for (size_t r = 0; r < fresh.rows.size(); ++r) {
+      ASSERT_EQ(kept->rows[r].size(), fresh.rows[r].size()) << "row " << r;
+      for (size_t k = 0; k < fresh.rows[r].size(); ++k) {
+        EXPECT_EQ(kept->rows[r].begin()[k].first, fresh.rows[r].begin()[k].first);
+        EXPECT_TRUE(
+            same_interval(kept->rows[r].begin()[k].second, fresh.rows[r].begin()[k].second));
+      }
+      EXPECT_TRUE(same_interval(kept->row_lo[r], fresh.row_lo[r])) << "row " << r;
+      EXPECT_TRUE(same_interval(kept->row_hi[r], fresh.row_hi[r])) << "row " << r;
+    }
+    EXPECT_EQ(kept->row_lo_inf, fresh.row_lo_inf);
+    EXPECT_EQ(kept->row_hi_inf, fresh.row_hi_inf);
+  }
 }
 
 }  // namespace
