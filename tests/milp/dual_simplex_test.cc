@@ -235,8 +235,8 @@ TEST(DualSimplex, ASingularWarmBasisFallsBackToTheSlackBasis) {
   }
 }
 
-// An LP of tests/milp/data (format in the files' header), dense and by columns; *reference is
-// the HiGHS optimum the header states.
+// An LP of tests/milp/data (format in the files' header), dense (the solver reads any LP by its
+// columns); *reference is the HiGHS optimum the header states.
 LpProblem read_lp_fixture(const std::string& name, double* reference) {
   std::ifstream in(std::string(FORMBENCH_SOURCE_DIR) + "/tests/milp/data/" + name);
   EXPECT_TRUE(in) << name;
@@ -282,15 +282,16 @@ LpProblem read_lp_fixture(const std::string& name, double* reference) {
   return p;
 }
 
-// Node LPs of a scene on which the dual simplex once failed warm and cold: a reduced cost of a
-// one-sided row's logical came out just past the dual tolerance on the wrong side, where no
-// bound flip can mend it.
+// Node LPs of a scene (bench-milp scene N = 20 seed 14) on which the dual simplex once failed
+// warm and cold: a pivot on 5.9e-9 corrupted B^-1, and after smaller pivots a one-sided row's
+// reduced cost came out just past the dual tolerance on the wrong side, where no bound flip can
+// mend it. They need the pivot tolerance and the cost shift (LpSettings).
 TEST(DualSimplex, NodeLpsWithUnflippableDualInfeasibilitiesAreSolved) {
-  for (const std::string name : {"scene20_seed14_node_lp_0.txt", "scene20_seed14_node_lp_1.txt"}) {
+  for (const char* name : {"scene20_seed14_node_lp_0.txt", "scene20_seed14_node_lp_1.txt"}) {
     SCOPED_TRACE(name);
     double highs = HUGE_VAL;
     const LpProblem p = read_lp_fixture(name, &highs);
-    ASSERT_EQ(p.num_rows() > 100 && p.num_cols() == 80 && std::isfinite(highs), true);
+    ASSERT_TRUE(p.num_rows() > 100 && p.num_cols() == 80 && std::isfinite(highs)) << "fixture";
     const LpResult r = solve_lp(p, nullptr);
     expect_kkt(p, r);
     EXPECT_NEAR(r.objective, highs, 1e-7);
