@@ -263,9 +263,8 @@ std::vector<Branching> candidates(const Model& m, const std::vector<Decision>& d
 }  // namespace
 
 std::vector<ChildLp> solve_children(SearchState& st, const std::vector<Decision>& base,
-                                    const OpenNode& node, const Branching& b,
-                                    const BasisFactor* factor, bool* stopped,
-                                    const LpData<double>* base_lp) {
+                                    const LpData<double>& base_lp, const OpenNode& node,
+                                    const Branching& b, const BasisFactor* factor, bool* stopped) {
   std::vector<ChildLp> out;
   for (const Decision& c : children_of(st.model, b)) {
     if (stopped && st.out_of_time()) {
@@ -276,10 +275,8 @@ std::vector<ChildLp> solve_children(SearchState& st, const std::vector<Decision>
     ch.decision = c;
     std::vector<Decision> cdec = base;
     cdec.push_back(c);
-    const LpData<double> lp = base_lp ? extend_lp(st.model, *base_lp, cdec, base.size())
-                                      : build_lp<double>(st.model, cdec);
-    ch.status = solve_node_lp(lp, &node.basis, node.rows, st.s.lp, &ch.lp, &ch.rows,
-                              &st.lp_iterations, factor);
+    ch.status = solve_node_lp(extend_lp(st.model, base_lp, cdec, base.size()), &node.basis,
+                              node.rows, st.s.lp, &ch.lp, &ch.rows, &st.lp_iterations, factor);
     out.push_back(std::move(ch));
   }
   return out;
@@ -378,7 +375,7 @@ BranchChoice choose_branching(SearchState& st, const std::vector<Decision>& base
   const BasisFactor* factor = factor_node(base_lp, node.basis, st.s.lp, &f) ? &f : nullptr;
   const size_t limit = static_cast<size_t>(st.s.strong_branching_candidates);
   if (limit <= 1) {
-    best.children = solve_children(st, base, node, first, factor, &best.stopped, &base_lp);
+    best.children = solve_children(st, base, base_lp, node, first, factor, &best.stopped);
     return best;
   }
   const int reliable = static_cast<int>(st.s.branching_reliability);
@@ -392,7 +389,7 @@ BranchChoice choose_branching(SearchState& st, const std::vector<Decision>& base
         best.children.clear();  // solved below
       }
     } else {
-      std::vector<ChildLp> ch = solve_children(st, base, node, b, factor, &best.stopped, &base_lp);
+      std::vector<ChildLp> ch = solve_children(st, base, base_lp, node, b, factor, &best.stopped);
       if (best.stopped) return best;
       if (reliable > 0) record(st, node, b, ch);
       cost = estimated_subtrees(st, node, ch);
@@ -405,7 +402,7 @@ BranchChoice choose_branching(SearchState& st, const std::vector<Decision>& base
     if (cost == 0) break;  // every child closes
   }
   if (best.children.empty()) {
-    best.children = solve_children(st, base, node, best.b, factor, &best.stopped, &base_lp);
+    best.children = solve_children(st, base, base_lp, node, best.b, factor, &best.stopped);
     if (best.stopped) return best;
     if (reliable > 0) record(st, node, best.b, best.children);
   }

@@ -61,11 +61,11 @@ struct ChildLp {
 // The children of branching b at the open node (decisions base: the node's path plus its
 // bound tightenings), each LP solved (from the node's factored basis when factor is given).
 // Out of time before the last child: *stopped (when given) is set and the list is partial.
-// base_lp, when given, is build_lp(base): the children's LPs extend it (extend_lp).
+// base_lp is build_lp(base): the children's LPs extend it (extend_lp).
 std::vector<ChildLp> solve_children(SearchState& st, const std::vector<Decision>& base,
-                                    const OpenNode& node, const Branching& b,
-                                    const BasisFactor* factor = nullptr, bool* stopped = nullptr,
-                                    const LpData<double>* base_lp = nullptr);
+                                    const LpData<double>& base_lp, const OpenNode& node,
+                                    const Branching& b, const BasisFactor* factor = nullptr,
+                                    bool* stopped = nullptr);
 
 // How many subtrees a branching is expected to leave, from its children's bounds: a child
 // that closes (infeasible, or bound at the incumbent) counts 0, an open child gap / delta with

@@ -72,11 +72,9 @@ double cluster_bound(const Model& m, const std::vector<int>& robots, Vec2 lambda
                      long* lp_count, std::vector<Vec2>* best, double give_up_at, bool* gave_up) {
   const Model sm = cluster_model(m, robots, lambda);
   // The rows no decision changes (a robot's hull rows, the order rows) in intervals once, for
-  // every closed leaf's safe bound; not kept if the intervals could not decide them.
-  bool& undecided = IntervalFlag::undecided();
-  undecided = false;
-  const LpData<Interval> fixed = node_independent_rows<Interval>(sm);
-  const LpData<Interval>* fixed_rows = undecided ? nullptr : &fixed;
+  // every closed leaf's safe bound (nullptr if the intervals could not decide them).
+  IntervalRowsCache interval_rows;
+  const LpData<Interval>* fixed_rows = interval_rows.rows(sm);
   const double tol = 1e-9;
   double lower = HUGE_VAL, upper = HUGE_VAL;
   bool failed = false;

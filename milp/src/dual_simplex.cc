@@ -347,15 +347,19 @@ class Solver {
     return static_cast<int>(head_.size()) == m_;
   }
 
+  // Whether nonbasic variable j's reduced cost has the wrong sign for the bound it is at.
+  bool dual_infeasible(int j) const {
+    return status_[j] == VarStatus::kAtLower ? d_[j] < -s_.dual_feasibility_tolerance
+                                             : d_[j] > s_.dual_feasibility_tolerance;
+  }
+  // Whether j can move to its other bound (both are finite).
+  bool flippable(int j) const { return std::isfinite(lo_[j]) && std::isfinite(hi_[j]); }
+
   // Logicals with one infinite bound cannot be flipped: the basis must already be dual
   // feasible for them.
   bool logicals_dual_feasible() const {
-    for (int j = n_; j < n_ + m_; ++j) {
-      if (status_[j] == VarStatus::kBasic) continue;
-      const bool wrong = status_[j] == VarStatus::kAtLower ? d_[j] < -s_.dual_feasibility_tolerance
-                                                           : d_[j] > s_.dual_feasibility_tolerance;
-      if (wrong && !(std::isfinite(lo_[j]) && std::isfinite(hi_[j]))) return false;
-    }
+    for (int j = n_; j < n_ + m_; ++j)
+      if (status_[j] != VarStatus::kBasic && dual_infeasible(j) && !flippable(j)) return false;
     return true;
   }
 
@@ -485,22 +489,12 @@ class Solver {
   // instead (shift_cost).
   bool fix_dual_infeasibilities() {
     for (int j = 0; j < n_ + m_; ++j) {
-      if (status_[j] == VarStatus::kBasic) continue;
-      if (status_[j] == VarStatus::kAtLower && d_[j] < -s_.dual_feasibility_tolerance) {
-        if (!std::isfinite(hi_[j])) {
-          if (!shift_cost(j)) return false;
-          continue;
-        }
-        status_[j] = VarStatus::kAtUpper;
-      } else if (status_[j] == VarStatus::kAtUpper && d_[j] > s_.dual_feasibility_tolerance) {
-        if (!std::isfinite(lo_[j])) {
-          if (!shift_cost(j)) return false;
-          continue;
-        }
-        status_[j] = VarStatus::kAtLower;
-      } else {
+      if (status_[j] == VarStatus::kBasic || !dual_infeasible(j)) continue;
+      if (!flippable(j)) {
+        if (!shift_cost(j)) return false;
         continue;
       }
+      status_[j] = status_[j] == VarStatus::kAtLower ? VarStatus::kAtUpper : VarStatus::kAtLower;
       if (lo_[j] != hi_[j]) primal_valid_ = false;
     }
     return true;

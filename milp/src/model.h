@@ -145,12 +145,6 @@ class SparseRows {
     entries_.insert(entries_.end(), row.begin(), row.end());
     start_.push_back(entries_.size());
   }
-  // Every row of o after these.
-  void append(const SparseRows& o) {
-    const size_t base = entries_.size();
-    entries_.insert(entries_.end(), o.entries_.begin(), o.entries_.end());
-    for (size_t r = 1; r < o.start_.size(); ++r) start_.push_back(base + o.start_[r]);
-  }
   // A row entry by entry: add() its entries, then end_row().
   void add(int c, T v) { entries_.emplace_back(c, std::move(v)); }
   void end_row() { start_.push_back(entries_.size()); }
@@ -449,43 +443,6 @@ LpData<T> node_independent_rows(const Model& m) {
   return lp;
 }
 
-// The LP of a node: the relaxation (bounding box, centroid rows) plus the node's
-// decisions, in order, so a parent's rows are a prefix of its children's. margin tightens every
-// decision (boxes shrink, spacing grows) for the exact repair; 0 otherwise. fixed_rows, when
-// given, is node_independent_rows(m) (margin must be 0), copied instead of built again.
-template <class T>
-LpData<T> build_lp(const Model& m, const std::vector<Decision>& decisions, T margin = T(0),
-                   const LpData<T>* fixed_rows = nullptr) {
-  LpData<T> lp;
-  lp.cols = 4 * m.n;
-  {
-    size_t cut_entries = 0;
-    for (const ClusterCut& cut : m.cluster_cuts) cut_entries += 4 * cut.robots.size();
-    const size_t rows =
-        2 + m.order_rows.size() + m.hull_cuts.size() + m.cluster_cuts.size() + 2 * decisions.size();
-    lp.rows.reserve(rows, 4 * m.n + 4 * rows + cut_entries);
-    lp.row_lo.reserve(rows);
-    lp.row_hi.reserve(rows);
-    lp.row_lo_inf.reserve(rows);
-    lp.row_hi_inf.reserve(rows);
-  }
-  add_columns(m, decisions, margin, &lp);
-  if (fixed_rows) {
-    const LpData<T>& f = *fixed_rows;
-    lp.rows.append(f.rows);
-    lp.row_lo.insert(lp.row_lo.end(), f.row_lo.begin(), f.row_lo.end());
-    lp.row_hi.insert(lp.row_hi.end(), f.row_hi.begin(), f.row_hi.end());
-    lp.row_lo_inf.insert(lp.row_lo_inf.end(), f.row_lo_inf.begin(), f.row_lo_inf.end());
-    lp.row_hi_inf.insert(lp.row_hi_inf.end(), f.row_hi_inf.begin(), f.row_hi_inf.end());
-  } else {
-    add_centroid_and_order_rows(m, &lp);
-    add_hull_rows(m, &lp);
-    add_cluster_rows(m, margin, &lp);
-  }
-  add_decision_rows(m, decisions, margin, &lp);
-  return lp;
-}
-
 // The LP of decisions whose first parent_decisions entries are the decisions parent was built
 // for (build_lp at margin 0), from parent's rows (copied) and the other decisions' rows; the
 // columns are built again (their bounds depend on every decision). The same LP as
@@ -505,6 +462,36 @@ LpData<T> extend_lp(const Model& m, const LpData<T>& parent, const std::vector<D
   const std::vector<Decision> added(decisions.begin() + static_cast<long>(parent_decisions),
                                     decisions.end());
   add_decision_rows(m, added, T(0), &lp);
+  return lp;
+}
+
+// The LP of a node: the relaxation (bounding box, centroid rows) plus the node's
+// decisions, in order, so a parent's rows are a prefix of its children's. margin tightens every
+// decision (boxes shrink, spacing grows) for the exact repair; 0 otherwise. fixed_rows, when
+// given, is node_independent_rows(m) (margin must be 0), copied instead of built again (the
+// LP extended from it by every decision).
+template <class T>
+LpData<T> build_lp(const Model& m, const std::vector<Decision>& decisions, T margin = T(0),
+                   const LpData<T>* fixed_rows = nullptr) {
+  if (fixed_rows) return extend_lp(m, *fixed_rows, decisions, 0);
+  LpData<T> lp;
+  lp.cols = 4 * m.n;
+  {
+    size_t cut_entries = 0;
+    for (const ClusterCut& cut : m.cluster_cuts) cut_entries += 4 * cut.robots.size();
+    const size_t rows =
+        2 + m.order_rows.size() + m.hull_cuts.size() + m.cluster_cuts.size() + 2 * decisions.size();
+    lp.rows.reserve(rows, 4 * m.n + 4 * rows + cut_entries);
+    lp.row_lo.reserve(rows);
+    lp.row_hi.reserve(rows);
+    lp.row_lo_inf.reserve(rows);
+    lp.row_hi_inf.reserve(rows);
+  }
+  add_columns(m, decisions, margin, &lp);
+  add_centroid_and_order_rows(m, &lp);
+  add_hull_rows(m, &lp);
+  add_cluster_rows(m, margin, &lp);
+  add_decision_rows(m, decisions, margin, &lp);
   return lp;
 }
 
