@@ -10,9 +10,8 @@ namespace formbench::milp::detail {
 void close_leaf(SearchState& st, const std::vector<Decision>& dec, const Eigen::VectorXd& dual,
                 bool infeasible) {
   if (!st.s.certify) return;
-  const LpData<Interval>* fixed = st.interval_rows.rows(st.model);
-  const double b = infeasible ? safe_infeasibility(st.model, dec, dual, fixed)
-                              : safe_bound(st.model, dec, dual, fixed);
+  const double b = infeasible ? safe_infeasibility(st.model, dec, dual, &st.interval_rows)
+                              : safe_bound(st.model, dec, dual, &st.interval_rows);
   st.safe_bound = std::min(st.safe_bound, b);
 }
 

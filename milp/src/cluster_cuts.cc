@@ -71,10 +71,9 @@ double cluster_bound(const Model& m, const std::vector<int>& robots, Vec2 lambda
                      const LpSettings& lps, const std::function<bool()>& out_of_time,
                      long* lp_count, std::vector<Vec2>* best, double give_up_at, bool* gave_up) {
   const Model sm = cluster_model(m, robots, lambda);
-  // The rows no decision changes (a robot's hull rows, the order rows) in intervals once, for
-  // every closed leaf's safe bound (nullptr if the intervals could not decide them).
+  // The interval rows (a robot's hull rows, the order rows, each decision's rows) built once,
+  // for every closed leaf's safe bound.
   IntervalRowsCache interval_rows;
-  const LpData<Interval>* fixed_rows = interval_rows.rows(sm);
   const double tol = 1e-9;
   double lower = HUGE_VAL, upper = HUGE_VAL;
   bool failed = false;
@@ -88,10 +87,10 @@ double cluster_bound(const Model& m, const std::vector<int>& robots, Vec2 lambda
                     int rows) {
     double b;
     if (status == LpStatus::kInfeasible) {
-      b = safe_infeasibility(sm, dec, r.row_dual, fixed_rows);
-      if (b != HUGE_VAL) b = safe_bound(sm, dec, Eigen::VectorXd::Zero(rows), fixed_rows);
+      b = safe_infeasibility(sm, dec, r.row_dual, &interval_rows);
+      if (b != HUGE_VAL) b = safe_bound(sm, dec, Eigen::VectorXd::Zero(rows), &interval_rows);
     } else {
-      b = safe_bound(sm, dec, r.row_dual, fixed_rows);
+      b = safe_bound(sm, dec, r.row_dual, &interval_rows);
     }
     lower = std::min(lower, b);
   };
@@ -128,7 +127,7 @@ double cluster_bound(const Model& m, const std::vector<int>& robots, Vec2 lambda
     queue.pop();
     SubNode node = std::move(nodes[id]);
     if (node.bound >= upper - tol) {
-      lower = std::min(lower, safe_bound(sm, node.dec, node.dual, fixed_rows));
+      lower = std::min(lower, safe_bound(sm, node.dec, node.dual, &interval_rows));
       continue;
     }
     // The node's LP is built and its basis factored once (not once per child): the children's
@@ -153,7 +152,7 @@ double cluster_bound(const Model& m, const std::vector<int>& robots, Vec2 lambda
   while (!queue.empty()) {  // node limit: the open nodes' own bounds
     const SubNode& node = nodes[queue.top().second];
     queue.pop();
-    lower = std::min(lower, safe_bound(sm, node.dec, node.dual, fixed_rows));
+    lower = std::min(lower, safe_bound(sm, node.dec, node.dual, &interval_rows));
   }
   return lower;
 }

@@ -128,6 +128,80 @@ bool ns_rows(const LpData<T>& lp, const Eigen::VectorXd& row_dual, std::vector<T
 
 }  // namespace
 
+namespace {
+
+// Enclosures of base_j + sum_r w_r A_rj for every column j and of offset - sum_r w_r side_r,
+// over the rows of one or more LpData<Interval> blocks (a node's LP as its node-independent
+// rows and its own), where side_r is the row's upper side when w_r > 0 and its lower side when
+// w_r < 0, and w_r is taken as 0 when that side is infinite. The Neumaier-Shcherbina bound
+// (w = -y: d = c - A^T y, offset + y^T side) and the Farkas check (w = +-ray) are both such
+// combinations.
+//
+// Each sum runs in plain floating point, p_k = fl(w_k lo_k), s_k = fl(s_{k-1} + p_k) (lo_k the
+// lower end of the entry's enclosure), with an a-priori bound on what that misses instead of
+// an outward-rounded interval product and sum per entry (those were 15 % of a certified scene
+// N = 20 run). With a_k = lo_k + t_k, 0 <= t_k <= hi_k - lo_k, the exact sum is
+//   base_lo + t_base + sum_k w_k lo_k + sum_k w_k t_k,
+// and a rounded-to-nearest operation with result r errs by at most u |r| + eta (u = 2^-53,
+// eta = 2^-1075 below the normal range), so the exact value lies within
+//   E = u sum_k (|p_k| + |s_k|) + 2 K eta + (base_hi - base_lo) + sum_k |w_k| (hi_k - lo_k)
+// of s_K. The sums in E are of nonnegative terms computed in floating point: each of the at
+// most 2 K + 4 operations behind a term of E loses at most a factor (1 + u), and
+// F = 1 + 8 (K + 4) u covers all of them, and 2 K eta, once u sum (|p_k| + |s_k|) is floored at
+// u 2^-800 (a normal number). The enclosure is [s_K - F E, s_K + F E], rounded outward.
+class RowCombination {
+ public:
+  RowCombination(const std::vector<Interval>& base, const Interval& offset)
+      : cols_(base.size()), base_(&base), offset_(offset) {
+    for (size_t j = 0; j < base.size(); ++j) cols_[j].s = base[j].lo();
+    total_.s = offset.lo();
+  }
+
+  // Adds the rows of lp with weights weight(first + r); false when a weight is not finite.
+  template <class Weight>
+  bool add(const LpData<Interval>& lp, const Weight& weight, Eigen::Index first) {
+    for (size_t r = 0; r < lp.rows.size(); ++r) {
+      const double w = weight(first + static_cast<Eigen::Index>(r));
+      if (!std::isfinite(w)) return false;
+      if (w == 0 || (w > 0 ? lp.row_hi_inf[r] : lp.row_lo_inf[r])) continue;
+      for (const auto& [c, v] : lp.rows[r]) term(cols_[c], w, v);
+      term(total_, -w, w > 0 ? lp.row_hi[r] : lp.row_lo[r]);
+    }
+    return true;
+  }
+
+  Interval column(size_t j) const { return enclose(cols_[j], (*base_)[j]); }
+  Interval total() const { return enclose(total_, offset_); }
+
+ private:
+  struct Sum {
+    double s = 0, abs = 0, width = 0;
+    long terms = 0;
+  };
+  static void term(Sum& a, double w, const Interval& v) {
+    const double p = w * v.lo();
+    a.s += p;
+    a.abs += std::fabs(p) + std::fabs(a.s);
+    if (v.hi() != v.lo()) a.width += std::fabs(w) * (v.hi() - v.lo());
+    ++a.terms;
+  }
+  static Interval enclose(const Sum& a, const Interval& base) {
+    if (a.terms == 0) return base;
+    const double u = std::ldexp(1.0, -53);
+    const double f = 1 + std::ldexp(static_cast<double>(a.terms + 4), -50);
+    const double e =
+        (u * std::max(a.abs, std::ldexp(1.0, -800)) + a.width + (base.hi() - base.lo())) * f;
+    return Interval(a.s) + Interval(-e, e);
+  }
+
+  std::vector<Sum> cols_;
+  const std::vector<Interval>* base_;
+  Interval offset_;
+  Sum total_;
+};
+
+}  // namespace
+
 double rational_safe_bound(const Model& m, const std::vector<Decision>& decisions,
                            const Eigen::VectorXd& row_dual) {
   const LpData<Q> lp = build_lp<Q>(m, decisions);
@@ -140,31 +214,69 @@ double rational_safe_bound(const Model& m, const std::vector<Decision>& decision
   return round_down(total);
 }
 
-double IntervalBound::sum_down(int skip, double extra) const {
-  double s = Interval::add_down(rows_lo, extra);
-  for (int j = 0; j < static_cast<int>(term_lo.size()); ++j)
-    if (j != skip) s = Interval::add_down(s, term_lo[j]);
+double IntervalBound::sum_down() const {
+  double s = rows_lo;
+  for (double t : term_lo) s = Interval::add_down(s, t);
   return s;
 }
 
+namespace {
+
+// The node LP of decisions as the interval bounds read it: its columns (own) and its rows in
+// order as blocks, from the cache (node-independent rows, then one block per decision) or, with
+// no cache or an undecided block, own built whole.
+struct IntervalNodeLp {
+  LpData<Interval> own;
+  std::vector<const LpData<Interval>*> blocks;
+  Eigen::Index rows = 0;
+
+  IntervalNodeLp(const Model& m, const std::vector<Decision>& decisions, IntervalRowsCache* cache) {
+    if (cache && cache->node_rows(m, decisions, &blocks)) {
+      own.cols = 4 * m.n;
+      add_columns(m, decisions, Interval(0), &own);
+    } else {
+      own = build_lp<Interval>(m, decisions);
+      blocks.assign(1, &own);
+    }
+    for (const LpData<Interval>* b : blocks) rows += static_cast<Eigen::Index>(b->rows.size());
+  }
+  // The weighted rows into c, block after block; false when a weight is not finite.
+  template <class Weight>
+  bool add_rows(RowCombination& c, const Weight& weight) const {
+    Eigen::Index first = 0;
+    for (const LpData<Interval>* b : blocks) {
+      if (!c.add(*b, weight, first)) return false;
+      first += static_cast<Eigen::Index>(b->rows.size());
+    }
+    return true;
+  }
+};
+
+}  // namespace
+
 IntervalBound interval_bound(const Model& m, const std::vector<Decision>& decisions,
-                             const Eigen::VectorXd& row_dual, const LpData<Interval>* fixed_rows) {
+                             const Eigen::VectorXd& row_dual, IntervalRowsCache* cache) {
   IntervalBound out;
   bool& undecided = IntervalFlag::undecided();
   undecided = false;
-  LpData<Interval> lp = build_lp<Interval>(m, decisions, Interval(0), fixed_rows);
+  IntervalNodeLp node(m, decisions, cache);
+  LpData<Interval>& lp = node.own;
   if (undecided) return out;
   if (lp.empty) {
     out.ok = out.empty = true;
     return out;
   }
-  if (static_cast<size_t>(row_dual.size()) != lp.rows.size()) return out;
-  Interval total;
-  if (!ns_rows(lp, row_dual, &out.d, &total)) return out;
-  out.rows_lo = total.lo();
+  if (row_dual.size() != node.rows) return out;
+  // d = c - A^T y and offset + sum_r y_r (side): the combination with weights -y.
+  RowCombination c(lp.col_cost, lp.offset);
+  if (!node.add_rows(c, [&](Eigen::Index r) { return -row_dual[r]; })) return out;
+  out.rows_lo = c.total().lo();
+  out.d.resize(lp.cols);
   out.term_lo.resize(lp.cols);
-  for (int j = 0; j < lp.cols; ++j)
+  for (int j = 0; j < lp.cols; ++j) {
+    out.d[j] = c.column(j);
     out.term_lo[j] = Interval::min_product(out.d[j], lp.col_lo[j], lp.col_hi[j]);
+  }
   out.col_lo = std::move(lp.col_lo);
   out.col_hi = std::move(lp.col_hi);
   out.ok = !undecided;
@@ -172,6 +284,7 @@ IntervalBound interval_bound(const Model& m, const std::vector<Decision>& decisi
 }
 
 const LpData<Interval>* IntervalRowsCache::rows(const Model& m) {
+  check_model(m);
   auto same_order = [](const OrderRow& a, const OrderRow& b) {
     return a.lo == b.lo && a.hi == b.hi && a.c == b.c;
   };
@@ -186,9 +299,11 @@ const LpData<Interval>* IntervalRowsCache::rows(const Model& m) {
                                m.cluster_cuts.end(), same_cut);
   if (!same) {
     bool& undecided = IntervalFlag::undecided();
+    const bool before = undecided;
     undecided = false;
     rows_ = node_independent_rows<Interval>(m);
     decided_ = !undecided;
+    undecided = before;
     built_ = true;
     centroid_rows_ = m.centroid_rows;
     order_rows_ = m.order_rows;
@@ -198,9 +313,58 @@ const LpData<Interval>* IntervalRowsCache::rows(const Model& m) {
   return decided_ ? &rows_ : nullptr;
 }
 
+size_t IntervalRowsCache::KeyHash::operator()(const Key& key) const {
+  size_t h = static_cast<size_t>(key.kind);
+  for (int v : {key.i, key.j, key.k}) h = h * 1000003u ^ static_cast<size_t>(v);
+  return h;
+}
+
+void IntervalRowsCache::check_model(const Model& m) {
+  auto same = [](const std::vector<Vec2>& a, const std::vector<Vec2>& b) {
+    return std::equal(a.begin(), a.end(), b.begin(), b.end(),
+                      [](Vec2 p, Vec2 q) { return p.x == q.x && p.y == q.y; });
+  };
+  const size_t pieces[3] = {m.regions.size(), m.outer_pieces.size(), m.hole_pieces.size()};
+  if (same(anchor_, m.anchor) && same(facets_, m.facets) && spacing_ == m.spacing &&
+      com_.x == m.com.x && com_.y == m.com.y && std::equal(pieces, pieces + 3, pieces_))
+    return;
+  decision_rows_.clear();
+  built_ = false;
+  anchor_ = m.anchor;
+  com_ = m.com;
+  facets_ = m.facets;
+  spacing_ = m.spacing;
+  std::copy(pieces, pieces + 3, pieces_);
+}
+
+bool IntervalRowsCache::node_rows(const Model& m, const std::vector<Decision>& decisions,
+                                  std::vector<const LpData<Interval>*>* blocks) {
+  blocks->clear();
+  const LpData<Interval>* fixed = rows(m);
+  if (!fixed) return false;
+  blocks->push_back(fixed);
+  bool& undecided = IntervalFlag::undecided();
+  for (const Decision& d : decisions) {
+    if (d.kind == Decision::kColumnBound) continue;
+    auto [it, added] = decision_rows_.try_emplace(Key{d.kind, d.i, d.j, d.k});
+    Block& b = it->second;
+    if (added) {
+      const bool before = undecided;
+      undecided = false;
+      b.rows.cols = 4 * m.n;
+      add_decision_rows(m, std::vector<Decision>{d}, Interval(0), &b.rows);
+      b.decided = !undecided;
+      undecided = before;
+    }
+    if (!b.decided) return false;
+    blocks->push_back(&b.rows);
+  }
+  return true;
+}
+
 double safe_bound(const Model& m, const std::vector<Decision>& decisions,
-                  const Eigen::VectorXd& row_dual, const LpData<Interval>* fixed_rows) {
-  const IntervalBound ib = interval_bound(m, decisions, row_dual, fixed_rows);
+                  const Eigen::VectorXd& row_dual, IntervalRowsCache* cache) {
+  const IntervalBound ib = interval_bound(m, decisions, row_dual, cache);
   if (ib.ok && ib.empty) return HUGE_VAL;
   if (ib.ok) {
     IntervalFlag::undecided() = false;
@@ -237,28 +401,30 @@ bool farkas_rows(const LpData<T>& lp, const Eigen::VectorXd& ray, int sign, std:
 
 // Whether intervals prove the ray: min over the boxes of g^T x - y^T s > 0 for either sign.
 bool interval_infeasible(const Model& m, const std::vector<Decision>& decisions,
-                         const Eigen::VectorXd& ray, const LpData<Interval>* fixed_rows) {
+                         const Eigen::VectorXd& ray, IntervalRowsCache* cache) {
   bool& undecided = IntervalFlag::undecided();
   undecided = false;
-  const LpData<Interval> lp = build_lp<Interval>(m, decisions, Interval(0), fixed_rows);
+  const IntervalNodeLp node(m, decisions, cache);
+  const LpData<Interval>& lp = node.own;
   if (undecided) return false;
   if (lp.empty) return true;
-  if (static_cast<size_t>(ray.size()) != lp.rows.size()) return false;
+  if (ray.size() != node.rows) return false;
+  const std::vector<Interval> zero(lp.cols, Interval(0));
   for (int sign : {1, -1}) {
-    std::vector<Interval> g;
-    Interval total;
-    if (!farkas_rows(lp, ray, sign, &g, &total)) return false;
-    double lo = total.lo();
+    // g = sign A^T y and -sign y^T (side): the combination with weights sign y.
+    RowCombination c(zero, Interval(0));
+    if (!node.add_rows(c, [&](Eigen::Index r) { return sign * ray[r]; })) return false;
+    double lo = c.total().lo();
     for (int j = 0; j < lp.cols; ++j)
-      lo = Interval::add_down(lo, Interval::min_product(g[j], lp.col_lo[j], lp.col_hi[j]));
+      lo = Interval::add_down(lo, Interval::min_product(c.column(j), lp.col_lo[j], lp.col_hi[j]));
     if (!undecided && lo > 0) return true;
   }
   return false;
 }
 
 double safe_infeasibility(const Model& m, const std::vector<Decision>& decisions,
-                          const Eigen::VectorXd& ray, const LpData<Interval>* fixed_rows) {
-  if (interval_infeasible(m, decisions, ray, fixed_rows)) return HUGE_VAL;
+                          const Eigen::VectorXd& ray, IntervalRowsCache* cache) {
+  if (interval_infeasible(m, decisions, ray, cache)) return HUGE_VAL;
   return rational_safe_infeasibility(m, decisions, ray);
 }
 

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <string>
+#include <unordered_map>
 #include <utility>
 #include <vector>
 
@@ -16,30 +17,61 @@
 
 namespace formbench::milp::detail {
 
+class IntervalRowsCache;
+
 // A lower bound, valid in exact arithmetic, on the node LP of decisions: for any y,
 // c^T x = (c - A^T y)^T x + y^T (A x) >= sum_j min over [l_j,u_j] of d_j x_j + sum_r min over
 // the row range of y_r s_r, evaluated in rationals with y's entries clamped to the sign the
 // row's finite side allows (Neumaier & Shcherbina 2004). Rounded down to a double.
-// fixed_rows (here and below): node_independent_rows<Interval>(m) when the caller keeps it for
-// many nodes of one model; the result is the same.
+// cache (here and below): the caller's IntervalRowsCache for many nodes of one model, which
+// keeps the interval rows instead of building them per node; the result is the same.
 double safe_bound(const Model& m, const std::vector<Decision>& decisions,
-                  const Eigen::VectorXd& row_dual, const LpData<Interval>* fixed_rows = nullptr);
+                  const Eigen::VectorXd& row_dual, IntervalRowsCache* cache = nullptr);
 
-// node_independent_rows<Interval>(m) for the closed leaves of one search, built again only when
-// the rows it holds have changed: the model's order rows, hull cuts and cluster cuts (compared
-// by value: a search sets, appends and clears them) or its centroid-row switch; the rest of the
-// model (geometry, anchors) is fixed per search. rows() is nullptr when the intervals could not
-// decide a comparison while building them (then every bound builds its own rows).
+// The interval rows of the node LPs of one model (one search), kept for its closed leaves:
+// node_independent_rows<Interval>(m), built again only when the rows it holds have changed (the
+// model's order rows, hull cuts and cluster cuts, compared by value: a search sets, appends and
+// clears them, or its centroid-row switch), and each decision's rows (add_decision_rows for it
+// alone), built once. The rest of the model (geometry, anchors, CoM, spacing, facets) is fixed
+// for the cache's life; a change of the anchors, CoM, spacing, facets or piece counts clears it
+// anyway (the rings are not compared).
 class IntervalRowsCache {
  public:
+  // node_independent_rows<Interval>(m); nullptr when the intervals could not decide a
+  // comparison while building them (then every bound builds its own rows).
   const LpData<Interval>* rows(const Model& m);
+  // The node LP's rows in order as blocks: rows(m), then each decision's rows (column-bound
+  // decisions have none). False when some block is undecided (then build the LP whole).
+  bool node_rows(const Model& m, const std::vector<Decision>& decisions,
+                 std::vector<const LpData<Interval>*>* blocks);
 
  private:
+  struct Key {
+    int kind, i, j, k;
+    bool operator==(const Key& o) const {
+      return kind == o.kind && i == o.i && j == o.j && k == o.k;
+    }
+  };
+  struct KeyHash {
+    size_t operator()(const Key& key) const;
+  };
+  struct Block {
+    bool decided = false;
+    LpData<Interval> rows;
+  };
+  void check_model(const Model& m);
+
   bool built_ = false, decided_ = false, centroid_rows_ = true;
   std::vector<OrderRow> order_rows_;
   std::vector<std::pair<int, int>> hull_cuts_;
   std::vector<ClusterCut> cluster_cuts_;
   LpData<Interval> rows_;
+  // What the rows depend on besides the rings and the cuts: checked on every call.
+  std::vector<Vec2> anchor_, facets_;
+  Vec2 com_{0, 0};
+  double spacing_ = 0;
+  size_t pieces_[3] = {0, 0, 0};
+  std::unordered_map<Key, Block, KeyHash> decision_rows_;
 };
 
 // safe_bound and safe_infeasibility try interval_bound / interval_infeasible first and use the
@@ -50,30 +82,30 @@ double rational_safe_infeasibility(const Model& m, const std::vector<Decision>& 
                                    const Eigen::VectorXd& ray);
 // True when outward-rounded intervals prove the Farkas ray (false: not decided).
 bool interval_infeasible(const Model& m, const std::vector<Decision>& decisions,
-                         const Eigen::VectorXd& ray, const LpData<Interval>* fixed_rows = nullptr);
+                         const Eigen::VectorXd& ray, IntervalRowsCache* cache = nullptr);
 
-// The Neumaier-Shcherbina bound of the node LP of decisions in outward-rounded interval
-// arithmetic (interval.h), term by term: a lower bound of the constant and row part, and per
-// column a lower bound of min over its box of d_j x_j, with the enclosures of d_j and of the
-// column's bounds. ok is false when the intervals could not decide something exact arithmetic
-// decides (then use the rational safe_bound); empty when the node's box is empty.
+// The Neumaier-Shcherbina bound of the node LP of decisions from interval enclosures: the LP's
+// data as build_lp<Interval> encloses it, d_j = c_j - (A^T y)_j and the row part enclosed by
+// floating-point sums with an a-priori bound on their rounding error (exact.cc), and per column
+// a lower bound of min over its box of d_j x_j from the enclosures of d_j and of the column's
+// bounds. ok is false when the intervals could not decide something exact arithmetic decides
+// (then use the rational safe_bound); empty when the node's box is empty.
 struct IntervalBound {
   bool ok = false;
   bool empty = false;
   double rows_lo = 0;           // offset + sum_r y_r * (chosen row side), rounded down
   std::vector<double> term_lo;  // per column: min over [l_j, u_j] of d_j x_j, rounded down
   std::vector<Interval> d, col_lo, col_hi;  // enclosures of d_j = 1 - (A^T y)_j and of the box
-  // rows_lo + sum of term_lo except column skip (-1: none) + extra, rounded down.
-  double sum_down(int skip = -1, double extra = 0) const;
+  // rows_lo + sum of term_lo, rounded down.
+  double sum_down() const;
 };
 IntervalBound interval_bound(const Model& m, const std::vector<Decision>& decisions,
-                             const Eigen::VectorXd& row_dual,
-                             const LpData<Interval>* fixed_rows = nullptr);
+                             const Eigen::VectorXd& row_dual, IntervalRowsCache* cache = nullptr);
 
 // +infinity when the node LP is proven infeasible exactly (an empty box, or the Farkas ray
 // shows that y^T(Ax) cannot take the value y^T s requires), -infinity otherwise.
 double safe_infeasibility(const Model& m, const std::vector<Decision>& decisions,
-                          const Eigen::VectorXd& ray, const LpData<Interval>* fixed_rows = nullptr);
+                          const Eigen::VectorXd& ray, IntervalRowsCache* cache = nullptr);
 
 struct ExactSolution {
   bool feasible = false;

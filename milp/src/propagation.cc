@@ -57,16 +57,20 @@ std::vector<Decision> reduced_cost_tightening(SearchState& st, const std::vector
   // Neumaier-Shcherbina bound with column c's box replaced by the closed part's, in intervals
   // when they decide, else exactly.
   const double need = u - st.prune_tolerance();
-  const IntervalBound ib = interval_bound(st.model, dec, node.dual);
-  if (ib.ok && !ib.empty) {
+  const IntervalBound ib = interval_bound(st.model, dec, node.dual, &st.interval_rows);
+  IntervalFlag::undecided() = false;
+  // sum_down() is at most the exact sum of rows_lo and every term_lo, so sum_down() - term_lo[c],
+  // rounded down, is at most the sum without column c's: one pass serves every candidate.
+  const double all = ib.ok && !ib.empty ? ib.sum_down() : -HUGE_VAL;
+  if (ib.ok && !ib.empty && !IntervalFlag::undecided()) {
     std::vector<Decision> kept;
     for (const Decision& t : out) {
       const int c = t.i;
       if (t.j == 0 ? ib.d[c].hi() <= 0 : ib.d[c].lo() >= 0) continue;
-      IntervalFlag::undecided() = false;
       const Interval lo = t.j == 0 ? Interval(t.v) : ib.col_lo[c];
       const Interval hi = t.j == 0 ? ib.col_hi[c] : Interval(t.v);
-      const double piece = ib.sum_down(c, Interval::min_product(ib.d[c], lo, hi));
+      const double piece = Interval::add_down(Interval::add_down(all, -ib.term_lo[c]),
+                                              Interval::min_product(ib.d[c], lo, hi));
       if (IntervalFlag::undecided() || piece < need) continue;
       keep_part(st, dec, t, piece);
       kept.push_back(t);

@@ -84,9 +84,8 @@ struct SearchState {
   std::vector<NodeRecord> records;
   std::vector<std::unique_ptr<OpenNode>> open;
   Incumbent incumbent;
-  double safe_bound = HUGE_VAL;  // minimum of the closed leaves' safe bounds
-  IntervalRowsCache
-      interval_rows;  // the rows of the closed leaves' interval LPs no decision changes
+  double safe_bound = HUGE_VAL;     // minimum of the closed leaves' safe bounds
+  IntervalRowsCache interval_rows;  // the closed leaves' interval rows, kept (exact.h)
   long nodes = 0;
   long lp_iterations = 0;
   bool trouble = false;  // some node LP failed numerically

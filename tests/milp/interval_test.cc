@@ -157,11 +157,12 @@ TEST(Interval, SafeBoundsOfRealNodesMatchTheRationalOnes) {
   EXPECT_GT(rays, 0);
 }
 
-// The rows no decision changes, built once (node_independent_rows) and copied into every node's
-// interval LP, give the bounds and ray proofs that building them per node gives, to the bit: on
-// models with hull rows for every robot and slanted hull edge (as the cluster models have) and a
-// cluster row, at the nodes of random dives.
-TEST(Interval, NodeIndependentRowsKeptOnceGiveTheSameBounds) {
+// The interval rows kept by an IntervalRowsCache (the rows no decision changes, built once, and
+// each decision's rows, built once per decision) give the bounds and ray proofs that building
+// the node's LP whole gives, to the bit: on models with hull rows for every robot and slanted
+// hull edge (as the cluster models have) and a cluster row, at the nodes of random dives (every
+// node reads the cache, so later nodes reuse the blocks of earlier ones).
+TEST(Interval, KeptRowsGiveTheSameBounds) {
   int bounds = 0, rays = 0;
   for (std::uint64_t seed = 1; seed <= 3; ++seed) {
     for (const Instance& inst :
@@ -175,23 +176,23 @@ TEST(Interval, NodeIndependentRowsKeptOnceGiveTheSameBounds) {
             m.hull_cuts.push_back({i, static_cast<int>(e)});
       m.cluster_cuts.push_back({{0, 1}, {0.25, -0.5}, -1e3});
       ASSERT_GT(m.hull_cuts.size(), 0u);
-      IntervalFlag::undecided() = false;
-      const LpData<Interval> fixed = node_independent_rows<Interval>(m);
-      ASSERT_FALSE(IntervalFlag::undecided());
+      IntervalRowsCache cache;
       for (const Node& n : random_dives(m, seed, 6)) {
+        std::vector<const LpData<Interval>*> blocks;
+        ASSERT_TRUE(cache.node_rows(m, n.dec, &blocks));  // the kept rows, not the fallback
         if (n.status == LpStatus::kOptimal) {
           const IntervalBound a = interval_bound(m, n.dec, n.dual),
-                              b = interval_bound(m, n.dec, n.dual, &fixed);
+                              b = interval_bound(m, n.dec, n.dual, &cache);
           ASSERT_EQ(a.ok, b.ok);
           EXPECT_EQ(a.rows_lo, b.rows_lo);
           EXPECT_EQ(a.term_lo, b.term_lo);
-          EXPECT_EQ(safe_bound(m, n.dec, n.dual), safe_bound(m, n.dec, n.dual, &fixed));
+          EXPECT_EQ(safe_bound(m, n.dec, n.dual), safe_bound(m, n.dec, n.dual, &cache));
           ++bounds;
         } else if (n.status == LpStatus::kInfeasible && n.dual.size() > 0) {
           EXPECT_EQ(interval_infeasible(m, n.dec, n.dual),
-                    interval_infeasible(m, n.dec, n.dual, &fixed));
+                    interval_infeasible(m, n.dec, n.dual, &cache));
           EXPECT_EQ(safe_infeasibility(m, n.dec, n.dual),
-                    safe_infeasibility(m, n.dec, n.dual, &fixed));
+                    safe_infeasibility(m, n.dec, n.dual, &cache));
           ++rays;
         }
       }
@@ -199,6 +200,24 @@ TEST(Interval, NodeIndependentRowsKeptOnceGiveTheSameBounds) {
   }
   EXPECT_GT(bounds, 50);
   EXPECT_GT(rays, 0);
+}
+
+// A cache handed another model (other anchors) drops the decision rows it kept: alternating
+// two instances of one shape and size, whose decisions have the same indices, every bound is
+// the one built whole.
+TEST(Interval, KeptRowsFollowAnotherModel) {
+  const Model a = make_model(scene_instance(generate_scene(Env::kE1, 10, 1)));
+  const Model b = make_model(scene_instance(generate_scene(Env::kE1, 10, 2)));
+  const std::vector<Node> na = random_dives(a, 1, 3), nb = random_dives(b, 2, 3);
+  IntervalRowsCache cache;
+  int compared = 0;
+  for (size_t t = 0; t < std::min(na.size(), nb.size()); ++t)
+    for (const auto& [m, n] : {std::pair{&a, &na[t]}, std::pair{&b, &nb[t]}}) {
+      if (n->status != LpStatus::kOptimal) continue;
+      EXPECT_EQ(safe_bound(*m, n->dec, n->dual, &cache), safe_bound(*m, n->dec, n->dual));
+      ++compared;
+    }
+  EXPECT_GT(compared, 20);
 }
 
 bool same_interval(const Interval& a, const Interval& b) {
