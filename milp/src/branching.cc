@@ -275,8 +275,9 @@ std::vector<ChildLp> solve_children(SearchState& st, const std::vector<Decision>
     ch.decision = c;
     std::vector<Decision> cdec = base;
     cdec.push_back(c);
-    ch.status = solve_node_lp(extend_lp(st.model, base_lp, cdec, base.size()), &node.basis,
-                              node.rows, st.s.lp, &ch.lp, &ch.rows, &st.lp_iterations, factor);
+    ch.status =
+        solve_node_lp(extend_lp(st.model, base_lp, cdec, base.size()), &node.basis, node.rows,
+                      st.s.lp, &ch.lp, &ch.rows, &st.lp_iterations, factor, &ch.factor);
     out.push_back(std::move(ch));
   }
   return out;
@@ -371,8 +372,15 @@ BranchChoice choose_branching(SearchState& st, const std::vector<Decision>& base
   best.b = first;
   // The node's LP, built once: its factor and its children's LPs (extend_lp) come from it.
   const LpData<double> base_lp = build_lp<double>(st.model, base);
+  // The node's own factor when its solve kept one (the dive child, BranchAndBound::branch; bound
+  // tightenings change no row, so its B^-1 is base_lp's), else factored here.
   BasisFactor f;
-  const BasisFactor* factor = factor_node(base_lp, node.basis, st.s.lp, &f) ? &f : nullptr;
+  const BasisFactor* factor = nullptr;
+  if (node.factor && node.factor->rows == static_cast<int>(base_lp.rows.size()) &&
+      node.factor->basis == node.basis)
+    factor = node.factor.get();
+  else if (factor_node(base_lp, node.basis, st.s.lp, &f))
+    factor = &f;
   const size_t limit = static_cast<size_t>(st.s.strong_branching_candidates);
   if (limit <= 1) {
     best.children = solve_children(st, base, base_lp, node, first, factor, &best.stopped);

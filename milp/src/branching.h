@@ -56,6 +56,7 @@ struct ChildLp {
   LpStatus status = LpStatus::kNumericalTrouble;
   LpResult lp;
   int rows = 0;
+  BasisFactor factor;  // the LP's final basis factored (optimal LPs; solve_node_lp)
 };
 
 // The children of branching b at the open node (decisions base: the node's path plus its

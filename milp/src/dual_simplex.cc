@@ -1,5 +1,6 @@
 #include "formbench/milp/dual_simplex.h"
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <new>
@@ -29,6 +30,21 @@ struct Workspace {
   std::vector<int> head, sp, r1, r1_pos;
   std::vector<char> stuck, logical_basic;
 };
+
+// Spare buffers for B^-1: a solve that hands its B^-1 to a BasisFactor (export_factor,
+// factor_only) takes one in exchange, and a BasisFactor's buffer comes back here when it is
+// destroyed, so that no solve allocates and fills an m x m matrix.
+std::vector<std::vector<double>>& spare_buffers() {
+  thread_local std::vector<std::vector<double>> spare;
+  return spare;
+}
+std::vector<double> take_spare_buffer() {
+  std::vector<std::vector<double>>& spare = spare_buffers();
+  if (spare.empty()) return {};
+  std::vector<double> b = std::move(spare.back());
+  spare.pop_back();
+  return b;
+}
 
 class PooledWorkspace {
  public:
@@ -92,12 +108,23 @@ class Solver {
     }
   }
 
-  LpResult run(const Basis* warm, const BasisFactor* parent = nullptr) {
+  // final_factor: see solve_lp.
+  LpResult run(const Basis* warm, const BasisFactor* parent = nullptr,
+               BasisFactor* final_factor = nullptr) {
     LpResult res;
     bool ok = false;
-    if (warm && static_cast<int>(warm->size()) == n_ + m_)
-      ok = parent && extends(*warm, *parent) ? install_extended(*warm, *parent) : install(*warm);
+    // Pivots since B^-1 was factored: a parent factor's updates count.
+    int since_refactor = 0;
+    if (warm && static_cast<int>(warm->size()) == n_ + m_) {
+      if (parent && extends(*warm, *parent)) {
+        ok = install_extended(*warm, *parent);
+        since_refactor = parent->updates;
+      } else {
+        ok = install(*warm);
+      }
+    }
     if (!ok) {
+      since_refactor = 0;
       Basis cold(n_ + m_, VarStatus::kAtLower);
       for (int r = 0; r < m_; ++r) cold[n_ + r] = VarStatus::kBasic;
       if (!install(cold)) {
@@ -105,7 +132,6 @@ class Solver {
         return res;
       }
     }
-    int since_refactor = 0;
     stuck_.assign(n_ + m_, 0);
     for (int iter = 0;; ++iter) {
       res.iterations = iter;
@@ -131,6 +157,7 @@ class Solver {
       if (leave < 0) {
         finish(&res);
         res.status = LpStatus::kOptimal;
+        if (final_factor) export_factor(since_refactor, final_factor);
         return res;
       }
       if (iter >= s_.max_iterations) {
@@ -167,12 +194,13 @@ class Solver {
     for (int j = 0; j < n_ + m_; ++j)
       if (status_[j] == VarStatus::kBasic) head_.push_back(j);
     if (static_cast<int>(head_.size()) != m_ || !factor()) return false;
-    out->basis = b;
-    out->binv = binv_;
-    out->rows = m_;
     compute_y();  // the children's start; their reduced costs are their own
+    out->basis = b;
+    out->rows = m_;
+    out->head.clear();  // index order
     out->cost_basic = cb_;
     out->y = y_;
+    hand_over_binv(out);
     return true;
   }
 
@@ -322,7 +350,9 @@ class Solver {
 
   // Whether warm is factor's basis with rows appended whose logicals are basic.
   bool extends(const Basis& warm, const BasisFactor& f) const {
-    if (f.rows > m_ || static_cast<int>(f.basis.size()) != n_ + f.rows || f.binv.rows() != f.rows)
+    if (f.rows > m_ || static_cast<int>(f.basis.size()) != n_ + f.rows ||
+        f.binv_storage.size() < static_cast<size_t>(f.rows) * f.rows ||
+        (!f.head.empty() && static_cast<int>(f.head.size()) != f.rows))
       return false;
     for (int j = 0; j < n_ + f.rows; ++j)
       if ((warm[j] == VarStatus::kBasic) != (f.basis[j] == VarStatus::kBasic)) return false;
@@ -367,8 +397,11 @@ class Solver {
   bool install_extended(const Basis& b, const BasisFactor& f) {
     if (!set_statuses(b)) return false;
     const int m0 = f.rows;
+    // The factor's rows in its own order (a solve's head_); the appended logicals follow.
+    if (!f.head.empty()) std::copy(f.head.begin(), f.head.end(), head_.begin());
     seat_binv();
-    binv_.topLeftCorner(m0, m0) = f.binv;
+    const Eigen::Map<const Eigen::MatrixXd> fbinv = f.binv();
+    binv_.topLeftCorner(m0, m0) = fbinv;
     binv_.topRightCorner(m0, m_ - m0).setZero();
     binv_.bottomRows(m_ - m0).setZero();
     // Row t's entries on the old basic variables (logicals have none), times B^-1.
@@ -377,7 +410,7 @@ class Solver {
       if (v >= n_) continue;
       for (int k = cols_->start[v]; k < cols_->start[v + 1]; ++k) {
         const int t = cols_->index[k];
-        if (t >= m0) binv_.row(t).head(m0) += cols_->value[k] * f.binv.row(q);
+        if (t >= m0) binv_.row(t).head(m0) += cols_->value[k] * fbinv.row(q);
       }
     }
     for (int t = m0; t < m_; ++t) binv_(t, t) = -1.0;
@@ -547,6 +580,27 @@ class Solver {
     res->basis = status_;
   }
 
+  // The final basis, B^-1 (its rows in head_'s order), c_B and y under the original costs
+  // (after finish) into *out; B^-1's buffer is handed over, not copied. The last solve's
+  // operation: binv_ is gone after it.
+  void export_factor(int updates, BasisFactor* out) {
+    out->basis = status_;
+    out->rows = m_;
+    out->head = head_;
+    out->cost_basic.resize(m_);
+    for (int r = 0; r < m_; ++r) out->cost_basic[r] = cost_[head_[r]];
+    out->y = y_;
+    out->updates = updates;
+    hand_over_binv(out);
+  }
+  // B^-1's buffer to *out, a spare one (or none) to the workspace.
+  void hand_over_binv(BasisFactor* out) {
+    std::vector<double> spare = take_spare_buffer();
+    out->binv_storage.swap(w_.binv);
+    w_.binv.swap(spare);
+    if (!spare.empty()) spare_buffers().push_back(std::move(spare));
+  }
+
   const LpProblem& p_;
   const LpSettings& s_;
   PooledWorkspace pooled_;
@@ -594,6 +648,12 @@ class Solver {
 
 }  // namespace
 
+BasisFactor::~BasisFactor() {
+  if (binv_storage.capacity() == 0) return;
+  std::vector<std::vector<double>>& spare = spare_buffers();
+  if (spare.size() < 64) spare.push_back(std::move(binv_storage));
+}
+
 LpResult solve_lp(const LpProblem& problem, const Basis* warm_start, const LpSettings& settings) {
   Solver solver(problem, settings);
   return solver.run(warm_start);
@@ -603,6 +663,12 @@ LpResult solve_lp(const LpProblem& problem, const Basis* warm_start, const LpSet
                   const BasisFactor* factor) {
   Solver solver(problem, settings);
   return solver.run(warm_start, factor);
+}
+
+LpResult solve_lp(const LpProblem& problem, const Basis* warm_start, const LpSettings& settings,
+                  const BasisFactor* factor, BasisFactor* final_factor) {
+  Solver solver(problem, settings);
+  return solver.run(warm_start, factor, final_factor);
 }
 
 bool factor_basis(const LpProblem& problem, const Basis& basis, const LpSettings& settings,

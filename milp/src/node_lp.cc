@@ -53,7 +53,7 @@ LpStatus solve_node_lp(const Model& m, const std::vector<Decision>& dec, const B
 
 LpStatus solve_node_lp(const LpData<double>& data, const Basis* parent, int parent_rows,
                        const LpSettings& lps, LpResult* out, int* rows, long* iterations,
-                       const BasisFactor* factor) {
+                       const BasisFactor* factor, BasisFactor* final_factor) {
   *rows = static_cast<int>(data.rows.size());
   if (data.empty) {
     out->status = LpStatus::kInfeasible;
@@ -63,10 +63,10 @@ LpStatus solve_node_lp(const LpData<double>& data, const Basis* parent, int pare
   const LpProblem p = to_problem(data);
   Basis warm;
   if (parent) warm = extend_basis(*parent, data.cols, parent_rows, *rows);
-  *out = solve_lp(p, parent ? &warm : nullptr, lps, parent ? factor : nullptr);
+  *out = solve_lp(p, parent ? &warm : nullptr, lps, parent ? factor : nullptr, final_factor);
   if (out->status == LpStatus::kNumericalTrouble || out->status == LpStatus::kIterationLimit) {
     *iterations += out->iterations;
-    *out = solve_lp(p, nullptr, lps);  // cold retry
+    *out = solve_lp(p, nullptr, lps, nullptr, final_factor);  // cold retry
   }
   *iterations += out->iterations;
   if (out->status == LpStatus::kOptimal) out->objective += data.offset;

@@ -26,10 +26,11 @@ LpStatus solve_node_lp(const Model& m, const std::vector<Decision>& dec, const B
                        int parent_rows, const LpSettings& lps, LpResult* out, int* rows,
                        long* iterations, const BasisFactor* factor = nullptr);
 
-// The same on the node LP already built (build_lp or extend_lp).
+// The same on the node LP already built (build_lp or extend_lp); with final_factor, an optimal
+// LP's final basis factored as its solve left it (solve_lp), for its own children.
 LpStatus solve_node_lp(const LpData<double>& data, const Basis* parent, int parent_rows,
                        const LpSettings& lps, LpResult* out, int* rows, long* iterations,
-                       const BasisFactor* factor = nullptr);
+                       const BasisFactor* factor = nullptr, BasisFactor* final_factor = nullptr);
 
 // The factored basis of the node LP of decisions dec (false: singular or an empty box), to
 // solve its children from; the second form on the LP already built.

@@ -189,6 +189,7 @@ bool BranchAndBound::branch(long id, const std::vector<Decision>& dec, const Ope
   BranchChoice choice = choose_branching(st_, base, node, q, first);
   if (choice.stopped) return false;
   long best_child = -1;
+  BasisFactor* best_factor = nullptr;
   for (ChildLp& c : choice.children) {
     std::vector<Decision> own = {c.decision};
     own.insert(own.end(), tightened.begin(), tightened.end());
@@ -200,10 +201,14 @@ bool BranchAndBound::branch(long id, const std::vector<Decision>& dec, const Ope
     const OpenNode& on = *st_.open[cid];
     if (best_child < 0 || on.bound < st_.open[best_child]->bound - 1e-12 ||
         (on.bound <= st_.open[best_child]->bound + 1e-12 &&
-         on.violations < st_.open[best_child]->violations))
+         on.violations < st_.open[best_child]->violations)) {
       best_child = cid;
+      best_factor = &c.factor;
+    }
     queue_.push(on.bound, cid);
   }
+  if (best_child >= 0 && best_factor->rows > 0)
+    st_.open[best_child]->factor = std::make_unique<BasisFactor>(std::move(*best_factor));
   queue_.set_dive(best_child);
   return true;
 }

@@ -40,6 +40,9 @@ struct OpenNode {
   Eigen::VectorXd dual;
   int violations;
   size_t cluster_cuts = 0;  // the model's cluster rows when the LP was solved
+  // The final basis of its LP factored as the solve left it, for its children (kept for the
+  // node the search dives into next; the others would hold an m x m matrix each).
+  std::unique_ptr<BasisFactor> factor;
 };
 
 // The incumbent: the best formation found, as the leaf's decisions and LP data.

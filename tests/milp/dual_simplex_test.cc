@@ -114,17 +114,27 @@ TEST(DualSimplex, WarmStartsAfterBoundChangesAndAddedRowsMatchColdSolves) {
 // Warm starts from the parent's factored basis (BasisFactor: B^-1 extended by blocks for the
 // appended rows) against cold solves, with bound changes and one or two appended rows; with
 // change_costs every column's cost changes too, so the factor's y must not be the child's start.
+// With kept, the factor is the one the parent's solve ended with (solve_lp's final_factor: B^-1
+// as its pivots updated it, rows in the solve's order), else factor_basis's.
 // Returns the number of children solved to optimality.
-int factored_children(Rng& rng, int trials, bool change_costs) {
+int factored_children(Rng& rng, int trials, bool change_costs, bool kept = false,
+                      int* permuted = nullptr) {
   int used = 0;
   for (int t = 0; t < trials; ++t) {
     SCOPED_TRACE("lp " + std::to_string(t));
     LpProblem p = random_lp(rng, 6, 12);
-    const LpResult first = solve_lp(p, nullptr);
+    BasisFactor f;
+    const LpResult first =
+        kept ? solve_lp(p, nullptr, default_lp_settings(), nullptr, &f) : solve_lp(p, nullptr);
     EXPECT_EQ(first.status, LpStatus::kOptimal);
     if (first.status != LpStatus::kOptimal) continue;
-    BasisFactor f;
-    EXPECT_TRUE(factor_basis(p, first.basis, default_lp_settings(), &f));
+    if (kept) {
+      EXPECT_EQ(f.basis, first.basis);
+      EXPECT_EQ(f.rows, 6);
+      if (permuted && !std::is_sorted(f.head.begin(), f.head.end())) ++*permuted;
+    } else {
+      EXPECT_TRUE(factor_basis(p, first.basis, default_lp_settings(), &f));
+    }
     const int j = static_cast<int>(rng.uniform_int(0, 11));
     p.col_upper[j] = std::max(p.col_lower[j], first.x[j] - 0.05);
     const int added = 1 + t % 2;
@@ -153,6 +163,17 @@ int factored_children(Rng& rng, int trials, bool change_costs) {
 TEST(DualSimplex, WarmStartsFromAFactoredParentBasisMatchColdSolves) {
   Rng rng(17);
   EXPECT_GT(factored_children(rng, 100, false), 30);
+}
+
+// The factor a solve ends with serves the children as factor_basis's does, its rows in the
+// solve's order of basic variables (the test counts the factors whose order is not the index
+// order: they are the ones a start that assumed index order would get wrong).
+TEST(DualSimplex, WarmStartsFromTheFactorASolveEndedWithMatchColdSolves) {
+  Rng rng(31);
+  int permuted = 0;
+  EXPECT_GT(factored_children(rng, 100, false, true, &permuted), 30);
+  EXPECT_GT(factored_children(rng, 50, true, true, &permuted), 15);
+  EXPECT_GT(permuted, 20);
 }
 
 // A factor carries y = B^-T c_B for the children; a child whose basic columns cost otherwise

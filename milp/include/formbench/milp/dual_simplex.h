@@ -79,10 +79,24 @@ struct LpResult {
 // logicals are basic) without refactoring: B^-1 of the extended basis is the block
 // [B^-1 0; a_B^T B^-1 -I] for the appended rows a.
 struct BasisFactor {
+  BasisFactor() = default;
+  BasisFactor(BasisFactor&&) = default;
+  BasisFactor& operator=(BasisFactor&&) = default;
+  ~BasisFactor();  // gives the storage of B^-1 back to the solver's buffers
+
   Basis basis;
-  Eigen::MatrixXd binv;  // rows x rows; empty when the basis could not be factored
   int rows = 0;
+  // B^-1, rows x rows column-major in the first rows^2 entries (the buffer a solve worked in,
+  // taken over without a copy); empty when the basis could not be factored.
+  std::vector<double> binv_storage;
+  Eigen::Map<const Eigen::MatrixXd> binv() const { return {binv_storage.data(), rows, rows}; }
+  // The basic variable of each row of B^-1 (a solve's order after its pivots); empty: the basic
+  // variables in index order.
+  std::vector<int> head;
   Eigen::VectorXd cost_basic, y;  // c_B and y = B^-T c_B (a solve from the factor reuses y)
+  // Pivots applied to B^-1 since it was factored (0 from factor_basis): a solve from this
+  // factor counts them towards LpSettings::refactor_interval.
+  int updates = 0;
 };
 
 // Factors basis (of problem's size) into *out; false when it is not a valid nonsingular basis.
@@ -101,6 +115,11 @@ LpResult solve_lp(const LpProblem& problem, const Basis* warm_start,
 // warm_start is that basis extended (extend_basis), the start needs no factorisation.
 LpResult solve_lp(const LpProblem& problem, const Basis* warm_start, const LpSettings& settings,
                   const BasisFactor* factor);
+// As above; when the LP is solved to optimality and final_factor is given, it receives the final
+// basis with the B^-1 the solve ended with, c_B and y = B^-T c_B, so that the LPs extending this
+// one (its node's children) start from it without a factorisation.
+LpResult solve_lp(const LpProblem& problem, const Basis* warm_start, const LpSettings& settings,
+                  const BasisFactor* factor, BasisFactor* final_factor);
 
 // The basis of an LP with the same columns and old_rows rows, extended to new_rows rows by
 // making the appended rows' logicals basic (which keeps a dual feasible basis dual feasible).
