@@ -85,8 +85,12 @@ class Interval {
     std::memcpy(&v, &u, sizeof u);
     return v;
   }
-  // Lower bound of min over x in [xl, xu] of d x (xl, xu enclosures of the box's ends).
+  // Lower bound of min over x in [xl, xu] of d x (xl, xu enclosures of the box's ends). On a
+  // nonnegative box (the LP's columns) d x >= d.lo x >= d.lo times the box's nearer or farther
+  // end, which is the least of the four corner products: one product instead of four (each an
+  // FMA, a libm call without -mfma), the same value.
   static double min_product(const Interval& d, const Interval& xl, const Interval& xu) {
+    if (xl.lo_ >= 0) return mul_down(d.lo_, d.lo_ >= 0 ? xl.lo_ : xu.hi_);
     return std::min({mul_down(d.lo_, xl.lo_), mul_down(d.lo_, xu.hi_), mul_down(d.hi_, xl.lo_),
                      mul_down(d.hi_, xu.hi_)});
   }

@@ -50,6 +50,33 @@ TEST(Interval, OperationsEncloseTheExactResult) {
   EXPECT_EQ(exact.hi(), 1.5);
 }
 
+// min_product is the least corner product rounded down (at most one ulp below the exact least
+// one), on nonnegative boxes (its one-product path) and on boxes that reach below zero, for
+// enclosures of d below, across and above zero.
+TEST(Interval, MinProductIsTheLeastCornerProductRoundedDown) {
+  std::mt19937_64 rng(13);
+  std::uniform_real_distribution<double> u(-2, 2), w(0, 1e-3);
+  int nonnegative = 0;
+  for (int t = 0; t < 20000; ++t) {
+    const double dl = u(rng), dh = dl + (t % 3 == 0 ? 0.0 : w(rng));
+    double xl = u(rng), xu = xl + std::fabs(u(rng));
+    if (t % 2 == 0) {  // a nonnegative box
+      xu = std::fabs(xu) + std::fabs(xl);
+      xl = std::fabs(xl);
+      ++nonnegative;
+    }
+    IntervalFlag::undecided() = false;
+    const double got = Interval::min_product(Interval(dl, dh), Interval(xl), Interval(xu));
+    ASSERT_FALSE(IntervalFlag::undecided());
+    mpq_class least = mpq_class(dl) * mpq_class(xl);
+    for (double d : {dl, dh})
+      for (double x : {xl, xu}) least = std::min(least, mpq_class(mpq_class(d) * mpq_class(x)));
+    EXPECT_LE(mpq_class(got), least) << t;
+    EXPECT_GE(mpq_class(std::nextafter(got, HUGE_VAL)), least) << t;
+  }
+  EXPECT_GT(nonnegative, 5000);
+}
+
 TEST(Interval, NextDownIsNextafterTowardMinusInfinity) {
   std::mt19937_64 rng(11);
   std::uniform_real_distribution<double> u(-2, 2);
