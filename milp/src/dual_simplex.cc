@@ -45,6 +45,10 @@ std::vector<double> take_spare_buffer() {
   spare.pop_back();
   return b;
 }
+void give_spare_buffer(std::vector<double> b) {
+  std::vector<std::vector<double>>& spare = spare_buffers();
+  if (b.capacity() > 0 && spare.size() < 64) spare.push_back(std::move(b));
+}
 
 class PooledWorkspace {
  public:
@@ -593,12 +597,13 @@ class Solver {
     out->updates = updates;
     hand_over_binv(out);
   }
-  // B^-1's buffer to *out, a spare one (or none) to the workspace.
+  // B^-1's buffer to *out, a spare one (or none) to the workspace; out's old buffer (if any)
+  // becomes a spare.
   void hand_over_binv(BasisFactor* out) {
-    std::vector<double> spare = take_spare_buffer();
+    std::vector<double> old = std::move(out->binv_storage);
     out->binv_storage.swap(w_.binv);
-    w_.binv.swap(spare);
-    if (!spare.empty()) spare_buffers().push_back(std::move(spare));
+    w_.binv = take_spare_buffer();
+    give_spare_buffer(std::move(old));
   }
 
   const LpProblem& p_;
@@ -648,11 +653,7 @@ class Solver {
 
 }  // namespace
 
-BasisFactor::~BasisFactor() {
-  if (binv_storage.capacity() == 0) return;
-  std::vector<std::vector<double>>& spare = spare_buffers();
-  if (spare.size() < 64) spare.push_back(std::move(binv_storage));
-}
+BasisFactor::~BasisFactor() { give_spare_buffer(std::move(binv_storage)); }
 
 LpResult solve_lp(const LpProblem& problem, const Basis* warm_start, const LpSettings& settings) {
   Solver solver(problem, settings);

@@ -67,6 +67,7 @@ std::vector<Decision> reduced_cost_tightening(SearchState& st, const std::vector
     for (const Decision& t : out) {
       const int c = t.i;
       if (t.j == 0 ? ib.d[c].hi() <= 0 : ib.d[c].lo() >= 0) continue;
+      IntervalFlag::undecided() = false;  // this candidate's own operations
       const Interval lo = t.j == 0 ? Interval(t.v) : ib.col_lo[c];
       const Interval hi = t.j == 0 ? ib.col_hi[c] : Interval(t.v);
       const double piece = Interval::add_down(Interval::add_down(all, -ib.term_lo[c]),
