@@ -661,12 +661,6 @@ LpResult solve_lp(const LpProblem& problem, const Basis* warm_start, const LpSet
 }
 
 LpResult solve_lp(const LpProblem& problem, const Basis* warm_start, const LpSettings& settings,
-                  const BasisFactor* factor) {
-  Solver solver(problem, settings);
-  return solver.run(warm_start, factor);
-}
-
-LpResult solve_lp(const LpProblem& problem, const Basis* warm_start, const LpSettings& settings,
                   const BasisFactor* factor, BasisFactor* final_factor) {
   Solver solver(problem, settings);
   return solver.run(warm_start, factor, final_factor);

@@ -46,8 +46,9 @@ class FaceSearch {
     ++stats.nodes;
     LpResult lp;
     int rows = 0;
-    if (solve_node_lp(st_.model, dec, &parent, parent_rows, st_.s.lp, &lp, &rows,
-                      &st_.lp_iterations, parent_factor) != LpStatus::kOptimal)
+    const LpData<double> node_lp = build_lp<double>(st_.model, dec);  // its solve and its factor
+    if (solve_node_lp(node_lp, &parent, parent_rows, st_.s.lp, &lp, &rows, &st_.lp_iterations,
+                      parent_factor) != LpStatus::kOptimal)
       return false;
     // Face points all cost the root bound; anything above it is a numerical stray.
     if (lp.objective > face_bound_ + 1e-9 * std::max(1.0, std::fabs(face_bound_))) return false;
@@ -72,7 +73,7 @@ class FaceSearch {
     std::stable_sort(order.begin(), order.end(),
                      [&](size_t a, size_t c) { return viol[a] < viol[c]; });
     BasisFactor f;
-    const BasisFactor* factor = factor_node(st_.model, dec, lp.basis, st_.s.lp, &f) ? &f : nullptr;
+    const BasisFactor* factor = factor_node(node_lp, lp.basis, st_.s.lp, &f) ? &f : nullptr;
     for (size_t c : order) {
       dec.push_back(children[c]);
       const bool found = dfs(dec, lp.basis, rows, factor);

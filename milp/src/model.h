@@ -432,7 +432,7 @@ void add_decision_rows(const Model& m, const std::vector<Decision>& decisions, T
 
 // The rows of the model that no decision changes (centroid and order rows, hull and cluster
 // cuts, at margin 0), in build_lp's order: built once, they serve every node of a model that
-// gets no new cuts (build_lp's fixed_rows).
+// gets no new cuts (IntervalRowsCache, exact.h).
 template <class T>
 LpData<T> node_independent_rows(const Model& m) {
   LpData<T> lp;
@@ -467,13 +467,9 @@ LpData<T> extend_lp(const Model& m, const LpData<T>& parent, const std::vector<D
 
 // The LP of a node: the relaxation (bounding box, centroid rows) plus the node's
 // decisions, in order, so a parent's rows are a prefix of its children's. margin tightens every
-// decision (boxes shrink, spacing grows) for the exact repair; 0 otherwise. fixed_rows, when
-// given, is node_independent_rows(m) (margin must be 0), copied instead of built again (the
-// LP extended from it by every decision).
+// decision (boxes shrink, spacing grows) for the exact repair; 0 otherwise.
 template <class T>
-LpData<T> build_lp(const Model& m, const std::vector<Decision>& decisions, T margin = T(0),
-                   const LpData<T>* fixed_rows = nullptr) {
-  if (fixed_rows) return extend_lp(m, *fixed_rows, decisions, 0);
+LpData<T> build_lp(const Model& m, const std::vector<Decision>& decisions, T margin = T(0)) {
   LpData<T> lp;
   lp.cols = 4 * m.n;
   {

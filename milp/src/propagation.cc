@@ -61,8 +61,9 @@ std::vector<Decision> reduced_cost_tightening(SearchState& st, const std::vector
   IntervalFlag::undecided() = false;
   // sum_down() is at most the exact sum of rows_lo and every term_lo, so sum_down() - term_lo[c],
   // rounded down, is at most the sum without column c's: one pass serves every candidate.
-  const double all = ib.ok && !ib.empty ? ib.sum_down() : -HUGE_VAL;
-  if (ib.ok && !ib.empty && !IntervalFlag::undecided()) {
+  const bool usable = ib.ok && !ib.empty;
+  const double all = usable ? ib.sum_down() : -HUGE_VAL;
+  if (usable && !IntervalFlag::undecided()) {
     std::vector<Decision> kept;
     for (const Decision& t : out) {
       const int c = t.i;

@@ -112,14 +112,12 @@ bool factor_basis(const LpProblem& problem, const Basis& basis, const LpSettings
 LpResult solve_lp(const LpProblem& problem, const Basis* warm_start,
                   const LpSettings& settings = default_lp_settings());
 // As above; when factor holds the factored basis of problem's first factor->rows rows and
-// warm_start is that basis extended (extend_basis), the start needs no factorisation.
+// warm_start is that basis extended (extend_basis), the start needs no factorisation. When the
+// LP is solved to optimality and final_factor is given, it receives the final basis with the
+// B^-1 the solve ended with, c_B and y = B^-T c_B, so that the LPs extending this one (its
+// node's children) start from it without a factorisation.
 LpResult solve_lp(const LpProblem& problem, const Basis* warm_start, const LpSettings& settings,
-                  const BasisFactor* factor);
-// As above; when the LP is solved to optimality and final_factor is given, it receives the final
-// basis with the B^-1 the solve ended with, c_B and y = B^-T c_B, so that the LPs extending this
-// one (its node's children) start from it without a factorisation.
-LpResult solve_lp(const LpProblem& problem, const Basis* warm_start, const LpSettings& settings,
-                  const BasisFactor* factor, BasisFactor* final_factor);
+                  const BasisFactor* factor, BasisFactor* final_factor = nullptr);
 
 // The basis of an LP with the same columns and old_rows rows, extended to new_rows rows by
 // making the appended rows' logicals basic (which keeps a dual feasible basis dual feasible).
