@@ -38,6 +38,9 @@ const std::vector<OptionInfo>& settings_table() {
       {"face-search-nodes",
        "LP solves of the optimal-face search before the tree search (0: none), an integer", 0.0,
        1e7, 1000.0, &Settings::face_search_nodes},
+      {"neighbourhood-lps",
+       "LP solves of the neighbourhood search from the first formation (0: none), an integer", 0.0,
+       1e7, 3000.0, &Settings::neighbourhood_lps},
       {"reduced-cost-tightening",
        "1: reduced-cost bound tightening at every node with an incumbent, 0: none", 0.0, 1.0, 1.0,
        &Settings::reduced_cost_tightening},
@@ -79,6 +82,8 @@ void validate_settings(const Settings& s) {
           "option --branching-reliability must be an integer");
   require(s.face_search_nodes == std::floor(s.face_search_nodes),
           "option --face-search-nodes must be an integer");
+  require(s.neighbourhood_lps == std::floor(s.neighbourhood_lps),
+          "option --neighbourhood-lps must be an integer");
   require(s.cluster_cut_nodes == std::floor(s.cluster_cut_nodes),
           "option --cluster-cut-nodes must be an integer");
   require(s.reduced_cost_tightening == std::floor(s.reduced_cost_tightening) &&

@@ -32,26 +32,35 @@ double child_violation(const Model& m, const Decision& c, const std::vector<Vec2
 
 class FaceSearch {
  public:
-  FaceSearch(SearchState& st, double face_bound, long budget)
-      : st_(st), face_bound_(face_bound), budget_(budget) {}
+  // face_bound: LP points above it are not searched (the root bound for the optimal face,
+  // HUGE_VAL for none); guide: disjuncts it satisfies first (may be empty); time_share: the
+  // search stops once this share of the time limit has passed.
+  FaceSearch(SearchState& st, double face_bound, long budget, const std::vector<Vec2>& guide,
+             double time_share)
+      : st_(st), face_bound_(face_bound), budget_(budget), guide_(guide), time_share_(time_share) {}
 
   // parent_factor: the parent's factored basis (children start from it without refactoring).
   bool dfs(std::vector<Decision>& dec, const Basis& parent, int parent_rows,
            const BasisFactor* parent_factor) {
-    // At most half the time limit: at N = 200 its LPs average 10-15 ms (rect seed 7: 519 in
-    // 5.6 s; seed 3: 630 in 9.6 s; presumably the rows it accumulates with depth, not profiled),
-    // and a search that finds nothing must leave the lattice start and the tree their time
-    // (rect N = 200 seeds 3, 17: 9.6 s of 10, no formation at all).
-    if (stats.nodes >= budget_ || st_.clock.elapsed() > 0.5 * st_.s.time_limit_s) return false;
+    // At most time_share of the time limit (the face search: half): at N = 200 its LPs average
+    // 10-15 ms (rect seed 7: 519 in 5.6 s; seed 3: 630 in 9.6 s; presumably the rows it
+    // accumulates with depth, not profiled), and a search that finds nothing must leave the
+    // lattice start and the tree their time (rect N = 200 seeds 3, 17: 9.6 s of 10, no
+    // formation at all).
+    if (stats.nodes >= budget_ || st_.clock.elapsed() > time_share_ * st_.s.time_limit_s)
+      return false;
     ++stats.nodes;
     LpResult lp;
     int rows = 0;
     const LpData<double> node_lp = build_lp<double>(st_.model, dec);  // its solve and its factor
+    BasisFactor f;  // the solve's final B^-1, for the children
     if (solve_node_lp(node_lp, &parent, parent_rows, st_.s.lp, &lp, &rows, &st_.lp_iterations,
-                      parent_factor) != LpStatus::kOptimal)
+                      parent_factor, &f) != LpStatus::kOptimal)
       return false;
     // Face points all cost the root bound; anything above it is a numerical stray.
-    if (lp.objective > face_bound_ + 1e-9 * std::max(1.0, std::fabs(face_bound_))) return false;
+    if (face_bound_ < HUGE_VAL &&
+        lp.objective > face_bound_ + 1e-9 * std::max(1.0, std::fabs(face_bound_)))
+      return false;
     if (lp.objective >= st_.incumbent.value - st_.prune_tolerance()) return false;
     const std::vector<Vec2> q = targets_of(st_.model, lp.x);
     const Branching b = find_violation(st_.model, dec, q, st_.s.feasibility_tolerance);
@@ -65,15 +74,15 @@ class FaceSearch {
     for (size_t c = 0; c < children.size(); ++c) {
       viol[c] = child_violation(st_.model, children[c], q);
       // The guide's disjuncts first (by its violation, then the point's).
-      if (!st_.guide.empty())
-        viol[c] += 1e3 * std::max(0.0, child_violation(st_.model, children[c], st_.guide));
+      if (!guide_.empty())
+        viol[c] += 1e3 * std::max(0.0, child_violation(st_.model, children[c], guide_));
     }
     std::vector<size_t> order(children.size());
     std::iota(order.begin(), order.end(), 0);
     std::stable_sort(order.begin(), order.end(),
                      [&](size_t a, size_t c) { return viol[a] < viol[c]; });
-    BasisFactor f;
-    const BasisFactor* factor = factor_node(node_lp, lp.basis, st_.s.lp, &f) ? &f : nullptr;
+    const BasisFactor* factor =
+        f.rows > 0 || factor_node(node_lp, lp.basis, st_.s.lp, &f) ? &f : nullptr;
     for (size_t c : order) {
       dec.push_back(children[c]);
       const bool found = dfs(dec, lp.basis, rows, factor);
@@ -90,6 +99,8 @@ class FaceSearch {
   SearchState& st_;
   double face_bound_;
   long budget_;
+  const std::vector<Vec2>& guide_;
+  double time_share_;
 };
 
 // One guided pass from the root towards guide g; true when it ends at a cheaper formation.
@@ -218,9 +229,93 @@ HeuristicStats optimal_face_search(SearchState& st, const OpenNode& root, long n
     if (d[c] < -tau) dec.push_back({Decision::kColumnBound, c, 1, 0, root.x[c]});
   }
   if (st.guide.empty()) st.guide = central_face_point(st, root, dec);
-  FaceSearch search(st, root.bound, node_budget);
+  FaceSearch search(st, root.bound, node_budget, st.guide, 0.5);
   search.dfs(dec, root.basis, root.rows, nullptr);
   return search.stats;
+}
+
+namespace {
+
+// The robots of the neighbourhood around centre: the window robots nearest to it in q (L-inf,
+// ties by index).
+std::vector<char> window_around(const std::vector<Vec2>& q, int centre, int window) {
+  const int n = static_cast<int>(q.size());
+  auto dist = [&](int i) {
+    return std::max(std::fabs(q[i].x - q[centre].x), std::fabs(q[i].y - q[centre].y));
+  };
+  std::vector<int> idx(n);
+  std::iota(idx.begin(), idx.end(), 0);
+  std::nth_element(idx.begin(), idx.begin() + (window - 1), idx.end(), [&](int a, int b) {
+    const double da = dist(a), db = dist(b);
+    return da < db || (da == db && a < b);
+  });
+  std::vector<char> free(n, 0);
+  for (int t = 0; t < window; ++t) free[idx[t]] = 1;
+  return free;
+}
+
+// The decisions that keep every robot outside free where the formation q has it: the region
+// with the most slack, and for each pair closer than twice the spacing the facet along which
+// it is farthest apart. False when q leaves no such decision (it is outside F, or a pair is
+// closer than the spacing).
+bool keep_the_rest(const Model& m, const std::vector<Vec2>& q, const std::vector<char>& free,
+                   std::vector<Decision>* dec) {
+  for (int i = 0; i < m.n; ++i) {
+    if (free[i]) continue;
+    const int k = roomiest_region(m, q[i], 1e-7);
+    if (k < 0) return false;
+    dec->push_back({Decision::kRegion, i, -1, k});
+  }
+  for (int i = 0; i < m.n; ++i)
+    for (int j = i + 1; j < m.n; ++j) {
+      if (free[i] || free[j]) continue;
+      if (std::max(std::fabs(q[i].x - q[j].x), std::fabs(q[i].y - q[j].y)) >= 2 * m.spacing)
+        continue;
+      const int k = widest_facet(m, q[i], q[j], m.spacing - 1e-7);
+      if (k < 0) return false;
+      dec->push_back({Decision::kSpacing, i, j, k});
+    }
+  return true;
+}
+
+}  // namespace
+
+HeuristicStats neighbourhood_search(SearchState& st, const Basis& root_basis, int root_rows,
+                                    const Eigen::VectorXd& root_x, const Eigen::VectorXd& root_dual,
+                                    long lp_budget) {
+  HeuristicStats stats;
+  const Model& m = st.model;
+  if (st.incumbent.value == HUGE_VAL || m.n < kNeighbourhoodMinRobots) return stats;
+  const std::vector<double> d = reduced_costs(m, {}, root_dual);
+  const std::vector<Vec2> no_guide;
+  std::vector<char> tried(m.n, 0);
+  while (stats.nodes < lp_budget &&
+         st.clock.elapsed() <= kNeighbourhoodTimeShare * st.s.time_limit_s) {
+    // The centre: the robot, not tried since the last improvement, that pays most above the
+    // root point at the root's reduced costs (its share of incumbent - root bound).
+    int centre = -1;
+    double worst = -HUGE_VAL;
+    for (int i = 0; i < m.n; ++i) {
+      double e = 0;
+      for (int c = 4 * i; c < 4 * i + 4; ++c) e += d[c] * (st.incumbent.x[c] - root_x[c]);
+      if (!tried[i] && e > worst) worst = e, centre = i;
+    }
+    if (centre < 0) break;  // every window tried: a local optimum
+    tried[centre] = 1;
+    const std::vector<Vec2> q = targets_of(m, st.incumbent.x);
+    const std::vector<char> free = window_around(q, centre, kNeighbourhoodWindow);
+    std::vector<Decision> dec;
+    if (!keep_the_rest(m, q, free, &dec)) continue;
+    FaceSearch search(st, HUGE_VAL, std::min(kNeighbourhoodLps, lp_budget - stats.nodes), no_guide,
+                      kNeighbourhoodTimeShare);
+    search.dfs(dec, root_basis, root_rows, nullptr);
+    stats.nodes += search.stats.nodes;
+    if (search.stats.found) {
+      stats.found = true;
+      std::fill(tried.begin(), tried.end(), 0);
+    }
+  }
+  return stats;
 }
 
 }  // namespace formbench::milp::detail

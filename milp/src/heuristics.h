@@ -36,6 +36,28 @@ HeuristicStats optimal_face_search(SearchState& st, const OpenNode& root, long n
 // replaces the incumbent when cheaper, and the dive is repeated from it (at most passes times).
 HeuristicStats guided_dive(SearchState& st, const Basis& root_basis, int root_rows, int passes);
 
+// Neighbourhood search (improvement heuristic, large-neighbourhood search). The robot that
+// pays most above the root point at the root's reduced costs (its share of incumbent - root
+// bound) and its kNeighbourhoodWindow - 1 nearest robots in the incumbent are freed; every other
+// robot keeps the incumbent's region and, for each of its pairs closer than twice the
+// spacing, the facet along which the incumbent has it apart (so the incumbent is a point of
+// the LP, and all robots still move); a depth-first search from the root's basis over what the
+// LP violates then, pruned by the incumbent, looks for a cheaper formation within
+// kNeighbourhoodLps LP solves. Each improvement makes every robot a centre again; the search
+// ends when every centre failed, after lp_budget LP solves, or at three quarters of the time
+// limit (it runs after the face search, which may take half of it: rect N = 200 seeds 3, 17).
+// It runs only with at least kNeighbourhoodMinRobots robots: a window of 12 of N = 15 frees
+// nearly the whole formation, and its depth-first search is then a worse tree search (scene
+// N = 15 and 20, where the lattice start finds the first formation: certified runs slower,
+// median time ratio 1.14).
+constexpr int kNeighbourhoodWindow = 12;
+constexpr int kNeighbourhoodMinRobots = 4 * kNeighbourhoodWindow;
+constexpr long kNeighbourhoodLps = 50;
+constexpr double kNeighbourhoodTimeShare = 0.75;
+HeuristicStats neighbourhood_search(SearchState& st, const Basis& root_basis, int root_rows,
+                                    const Eigen::VectorXd& root_x, const Eigen::VectorXd& root_dual,
+                                    long lp_budget);
+
 // The region of F holding g (violation at most tol) with the most box slack; -1: none.
 int roomiest_region(const Model& m, Vec2 g, double tol);
 

@@ -58,6 +58,12 @@ class BranchAndBound {
   FormationResult finish(SolveStatus stop, double bound);
   // The guided dive from the root towards a new incumbent (Settings::guided_dive).
   void improve_incumbent(const char* source);
+  // The neighbourhood search (heuristics.h) from the lattice start's formation, before the tree
+  // (the face search's formations cost the root bound: nothing to improve). Not from the tree's
+  // formations: on the E1-E5 scenes, where the tree finds the first one, it made the quick set's
+  // certified runs slower (median time ratio 1.16 on scene N = 15, 20 and star N = 20; those
+  // scenes are below its minimum N now).
+  void improve_by_neighbourhoods();
   // Cluster rows for the incumbent's contact groups (cluster_cuts.h), at the root's duals,
   // inserted into every stored basis and dual; the root re-solved with them (open nodes are
   // re-solved when popped, run()).
@@ -81,6 +87,19 @@ void BranchAndBound::improve_incumbent(const char* source) {
   if (std::getenv("FORMBENCH_MILP_TRACE"))
     std::fprintf(stderr, "guided dive after %s: %ld LPs, %.12g -> %.12g, %.3f s\n", source, h.nodes,
                  before, st_.incumbent.value, st_.clock.elapsed());
+}
+
+void BranchAndBound::improve_by_neighbourhoods() {
+  if (st_.s.neighbourhood_lps <= 0 || root_basis_.empty() || st_.incumbent.value == HUGE_VAL ||
+      root_bound_ >= st_.incumbent.value - st_.prune_tolerance())
+    return;
+  const double before = st_.incumbent.value;
+  const HeuristicStats h = neighbourhood_search(st_, root_basis_, root_rows_, root_x_, root_dual_,
+                                                static_cast<long>(st_.s.neighbourhood_lps));
+  st_.nodes += h.nodes;
+  if (std::getenv("FORMBENCH_MILP_TRACE"))
+    std::fprintf(stderr, "neighbourhood search: %ld LPs, %.12g -> %.12g, %.3f s\n", h.nodes, before,
+                 st_.incumbent.value, st_.clock.elapsed());
 }
 
 void BranchAndBound::incumbent_cluster_cuts() {
@@ -277,7 +296,10 @@ FormationResult BranchAndBound::run() {
                    l.found ? "found" : "none", st_.incumbent.value, st_.clock.elapsed());
     if (l.found) improve_incumbent("lattice start");
   }
-  if (st_.incumbent.value < HUGE_VAL) incumbent_cluster_cuts();
+  if (st_.incumbent.value < HUGE_VAL) {
+    improve_by_neighbourhoods();
+    incumbent_cluster_cuts();
+  }
   SolveStatus stop = SolveStatus::kOptimal;
   while (!queue_.empty()) {
     if (new_incumbent_) incumbent_cluster_cuts();

@@ -325,6 +325,52 @@ double l1_cost(const Instance& inst, const std::vector<Vec2>& q) {
   return c;
 }
 
+// The neighbourhood search improves the lattice start's formation of a crowded instance (rect
+// N = 100 seed 15, the face search off: 14.667 -> 6.553 within the default 3000 LPs; the
+// optimum is 6.4622); what it returns passes every check. With the tree cut to the root (node
+// limit) the incumbent is what the heuristics found.
+TEST(SearchParts, NeighbourhoodSearchImprovesTheFirstFormation) {
+  const Instance inst = benchmark_instance(InstanceShape::kRectangles, 100, 15);
+  Settings on = default_settings();
+  on.face_search_nodes = 0;
+  on.node_limit = 1;
+  on.time_limit_s = 600;  // a few seconds on an idle host; the limit only guards a hang
+  Settings off = on;
+  off.neighbourhood_lps = 0;
+  const FormationResult a = closest_balanced_formation(inst, on);
+  const FormationResult b = closest_balanced_formation(inst, off);
+  for (const FormationResult* r : {&a, &b}) {
+    ASSERT_TRUE(std::isfinite(r->objective));
+    EXPECT_TRUE(r->exact_feasible);
+    EXPECT_EQ(testing::feasibility_problem(inst, r->targets), "");
+    EXPECT_EQ(exact_feasibility_violation(inst, r->exact_targets), "");
+    EXPECT_NEAR(l1_cost(inst, r->targets), r->objective, 1e-9);
+    EXPECT_GE(r->objective, r->bound - 1e-9);
+  }
+  EXPECT_LT(a.objective, b.objective - 1.0);  // 14.667 from the lattice start alone
+}
+
+// It changes which formations the search finds first, never the certified optimum; no node
+// containing a known optimum is cut off (rect N = 50 and 60, the face search off so that the
+// lattice start gives the first formation and the neighbourhood search runs).
+TEST(SearchParts, NeighbourhoodSearchKeepsTheCertifiedOptimum) {
+  int changed = 0;
+  for (int n : {50, 60})
+    for (unsigned seed : {2u, 3u, 4u, 5u}) {
+      SCOPED_TRACE("rect N = " + std::to_string(n) + " seed " + std::to_string(seed));
+      const Instance inst = benchmark_instance(InstanceShape::kRectangles, n, seed);
+      Settings off = default_settings();
+      off.face_search_nodes = 0;
+      off.neighbourhood_lps = 0;
+      const FormationResult ref = closest_balanced_formation(inst, off);
+      expect_certified(inst, ref);
+      Settings on = off;
+      on.neighbourhood_lps = 3000;
+      changed += expect_same_optimum(inst, on, ref).nodes != ref.nodes;
+    }
+  EXPECT_GE(changed, 4);  // else the search hardly ever ran
+}
+
 // The chains of the order rows (one per class), as symmetry.h builds them.
 std::vector<std::vector<int>> order_classes(const detail::Model& m) {
   std::vector<std::vector<int>> out;

@@ -48,6 +48,11 @@ struct Settings {
   // time_limit_s (so the limit can change its outcome before the limit is reached). 0: off. An
   // integer.
   double face_search_nodes = 1000;
+  // Neighbourhood search (heuristics.h): LP solves of the large-neighbourhood search that
+  // improves the first formation found (windows of 12 robots freed, the rest kept as the
+  // formation has them), run once, within the first three quarters of time_limit_s. 0: off. An
+  // integer.
+  double neighbourhood_lps = 3000;
   // Reduced-cost bound tightening at every node with an incumbent (propagation.h).
   double reduced_cost_tightening = 1;  // 0 or 1
   // Root cuts q_i in conv(F) (cuts.h).
