@@ -39,8 +39,9 @@ const std::vector<OptionInfo>& settings_table() {
        "LP solves of the optimal-face search before the tree search (0: none), an integer", 0.0,
        1e7, 1000.0, &Settings::face_search_nodes},
       {"neighbourhood-lps",
-       "LP solves of the neighbourhood search from the first formation (0: none), an integer", 0.0,
-       1e7, 3000.0, &Settings::neighbourhood_lps},
+       "LP solves of the neighbourhood search from the lattice start's formation, N >= 48 (0: "
+       "none), an integer",
+       0.0, 1e7, 3000.0, &Settings::neighbourhood_lps},
       {"reduced-cost-tightening",
        "1: reduced-cost bound tightening at every node with an incumbent, 0: none", 0.0, 1.0, 1.0,
        &Settings::reduced_cost_tightening},

@@ -49,7 +49,7 @@ HeuristicStats guided_dive(SearchState& st, const Basis& root_basis, int root_ro
 // It runs only with at least kNeighbourhoodMinRobots robots: a window of 12 of N = 15 frees
 // nearly the whole formation, and its depth-first search is then a worse tree search (scene
 // N = 15 and 20, where the lattice start finds the first formation: certified runs slower,
-// median time ratio 1.14).
+// median time ratio 1.11 to 1.16).
 constexpr int kNeighbourhoodWindow = 12;
 constexpr int kNeighbourhoodMinRobots = 4 * kNeighbourhoodWindow;
 constexpr long kNeighbourhoodLps = 50;

@@ -210,6 +210,14 @@ TEST(SearchParts, SwitchesAreValidated) {
   s.face_search_nodes = -1;
   EXPECT_FALSE(
       closest_balanced_formation(benchmark_instance(InstanceShape::kStar, 3, 1), s).call_ok);
+  for (double bad : {-1.0, 2.5}) {
+    s = default_settings();
+    s.neighbourhood_lps = bad;
+    const FormationResult r =
+        closest_balanced_formation(benchmark_instance(InstanceShape::kStar, 3, 1), s);
+    EXPECT_FALSE(r.call_ok);
+    EXPECT_NE(r.call_error.find("--neighbourhood-lps"), std::string::npos) << r.call_error;
+  }
 }
 
 }  // namespace

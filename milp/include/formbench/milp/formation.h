@@ -49,9 +49,9 @@ struct Settings {
   // integer.
   double face_search_nodes = 1000;
   // Neighbourhood search (heuristics.h): LP solves of the large-neighbourhood search that
-  // improves the first formation found (windows of 12 robots freed, the rest kept as the
-  // formation has them), run once, within the first three quarters of time_limit_s. 0: off. An
-  // integer.
+  // improves the lattice start's formation before the tree (windows of 12 robots freed, the
+  // rest kept as the formation has them; at N >= 48 only), within the first three quarters of
+  // time_limit_s. 0: off. An integer.
   double neighbourhood_lps = 3000;
   // Reduced-cost bound tightening at every node with an incumbent (propagation.h).
   double reduced_cost_tightening = 1;  // 0 or 1
