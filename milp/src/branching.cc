@@ -140,7 +140,9 @@ double spacing_reach_x(const Model& m, double tol) {
       for (const Vec2& n : f) vertex = vertex && dot(n, d) <= s + slack;
       if (vertex) reach = std::max(reach, std::fabs(d.x));
     }
-  return reach * (1 + 1e-6) + slack + std::fabs(tol);
+  // A negative tol asks for pairs up to (s - tol) apart: the polygon scaled by (s - tol) / s.
+  const double scale = tol < 0 && s > 0 ? (s - tol) / s : 1.0;
+  return reach * scale * (1 + 1e-6) + slack + std::fabs(tol);
 }
 
 }  // namespace

@@ -255,9 +255,10 @@ std::vector<char> window_around(const std::vector<Vec2>& q, int centre, int wind
 }
 
 // The decisions that keep every robot outside free where the formation q has it: the region
-// with the most slack, and for each pair closer than twice the spacing the facet along which
-// it is farthest apart. False when q leaves no such decision (it is outside F, or a pair is
-// closer than the spacing).
+// with the most slack, and for each pair closer than twice the spacing (close_pairs with a
+// violation above -s; for K = 4, L-infinity distance below 2 s) the facet along which it is
+// farthest apart. False when q leaves no such decision (it is outside F, or a pair is closer
+// than the spacing).
 bool keep_the_rest(const Model& m, const std::vector<Vec2>& q, const std::vector<char>& free,
                    std::vector<Decision>* dec) {
   for (int i = 0; i < m.n; ++i) {
@@ -266,15 +267,12 @@ bool keep_the_rest(const Model& m, const std::vector<Vec2>& q, const std::vector
     if (k < 0) return false;
     dec->push_back({Decision::kRegion, i, -1, k});
   }
-  for (int i = 0; i < m.n; ++i)
-    for (int j = i + 1; j < m.n; ++j) {
-      if (free[i] || free[j]) continue;
-      if (std::max(std::fabs(q[i].x - q[j].x), std::fabs(q[i].y - q[j].y)) >= 2 * m.spacing)
-        continue;
-      const int k = widest_facet(m, q[i], q[j], m.spacing - 1e-7);
-      if (k < 0) return false;
-      dec->push_back({Decision::kSpacing, i, j, k});
-    }
+  for (const PairViolation& p : close_pairs(m, {}, q, -m.spacing)) {
+    if (free[p.i] || free[p.j]) continue;
+    const int k = widest_facet(m, q[p.i], q[p.j], m.spacing - 1e-7);
+    if (k < 0) return false;
+    dec->push_back({Decision::kSpacing, p.i, p.j, k});
+  }
   return true;
 }
 
@@ -289,20 +287,26 @@ HeuristicStats neighbourhood_search(SearchState& st, const Basis& root_basis, in
   const std::vector<double> d = reduced_costs(m, {}, root_dual);
   const std::vector<Vec2> no_guide;
   std::vector<char> tried(m.n, 0);
+  // The incumbent's targets and each robot's share of incumbent - root bound at the root's
+  // reduced costs (what it pays above the root point); both change only with the incumbent.
+  std::vector<Vec2> q;
+  std::vector<double> excess(m.n);
+  auto take_incumbent = [&] {
+    q = targets_of(m, st.incumbent.x);
+    for (int i = 0; i < m.n; ++i) {
+      excess[i] = 0;
+      for (int c = 4 * i; c < 4 * i + 4; ++c) excess[i] += d[c] * (st.incumbent.x[c] - root_x[c]);
+    }
+  };
+  take_incumbent();
   while (stats.nodes < lp_budget &&
          st.clock.elapsed() <= kNeighbourhoodTimeShare * st.s.time_limit_s) {
-    // The centre: the robot, not tried since the last improvement, that pays most above the
-    // root point at the root's reduced costs (its share of incumbent - root bound).
+    // The centre: the robot, not tried since the last improvement, that pays most.
     int centre = -1;
-    double worst = -HUGE_VAL;
-    for (int i = 0; i < m.n; ++i) {
-      double e = 0;
-      for (int c = 4 * i; c < 4 * i + 4; ++c) e += d[c] * (st.incumbent.x[c] - root_x[c]);
-      if (!tried[i] && e > worst) worst = e, centre = i;
-    }
+    for (int i = 0; i < m.n; ++i)
+      if (!tried[i] && (centre < 0 || excess[i] > excess[centre])) centre = i;
     if (centre < 0) break;  // every window tried: a local optimum
     tried[centre] = 1;
-    const std::vector<Vec2> q = targets_of(m, st.incumbent.x);
     const std::vector<char> free = window_around(q, centre, kNeighbourhoodWindow);
     std::vector<Decision> dec;
     if (!keep_the_rest(m, q, free, &dec)) continue;
@@ -313,6 +317,7 @@ HeuristicStats neighbourhood_search(SearchState& st, const Basis& root_basis, in
     if (search.stats.found) {
       stats.found = true;
       std::fill(tried.begin(), tried.end(), 0);
+      take_incumbent();
     }
   }
   return stats;

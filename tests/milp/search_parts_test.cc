@@ -394,13 +394,15 @@ std::vector<std::vector<int>> order_classes(const detail::Model& m) {
 // box the canonical order holds the rows, keeps the set of targets, and costs exactly the least
 // over all permutations within the classes.
 // The pairs closer than the spacing come from a sweep along x (close_pairs, under find_violation
-// and violated_pairs); they must be every pair a test of all N (N - 1) / 2 finds, with the same
+// and violated_pairs; with a negative tol, the pairs closer than s - tol); they must be every pair
+// a test of all N (N - 1) / 2 finds, with the same
 // violations, in the order (i, j), decided pairs left out: spacing polygons of 3 to 16 facets,
 // points on shared x coordinates and at the polygon's reach, and normals that leave it unbounded.
-// Every pair i < j not in dec whose spacing is violated by more than 1e-9, by testing them all.
+// Every pair i < j not in dec whose spacing is violated by more than tol, by testing them all.
 std::vector<detail::PairViolation> all_violated_pairs(const detail::Model& m,
                                                       const std::vector<detail::Decision>& dec,
-                                                      const std::vector<Vec2>& q) {
+                                                      const std::vector<Vec2>& q,
+                                                      double tol = 1e-9) {
   std::vector<detail::PairViolation> out;
   for (int i = 0; i < m.n; ++i)
     for (int j = i + 1; j < m.n; ++j) {
@@ -408,7 +410,7 @@ std::vector<detail::PairViolation> all_violated_pairs(const detail::Model& m,
       for (const detail::Decision& d : dec) decided = decided || (d.i == i && d.j == j);
       double apart = -HUGE_VAL;
       for (const Vec2& n : m.facets) apart = std::max(apart, dot(n, q[i] - q[j]));
-      if (!decided && m.spacing - apart > 1e-9) out.push_back({m.spacing - apart, i, j});
+      if (!decided && m.spacing - apart > tol) out.push_back({m.spacing - apart, i, j});
     }
   return out;
 }
@@ -452,6 +454,9 @@ TEST(SearchParts, ClosePairsAreEveryViolatedPair) {
       const std::vector<detail::PairViolation> got = detail::close_pairs(m, dec, q, 1e-9);
       expect_same_pairs(got, all_violated_pairs(m, dec, q));
       found += static_cast<int>(got.size());
+      // A negative tol: the pairs up to twice the spacing apart (the neighbourhood search's).
+      expect_same_pairs(detail::close_pairs(m, dec, q, -m.spacing),
+                        all_violated_pairs(m, dec, q, -m.spacing));
     }
   }
   EXPECT_GT(found, 1000);
