@@ -36,8 +36,9 @@ const std::vector<OptionInfo>& settings_table() {
        "(0: strong branching always), an integer",
        0.0, 1e6, 4.0, &Settings::branching_reliability},
       {"face-search-nodes",
-       "LP solves of the optimal-face search before the tree search (0: none), an integer", 0.0,
-       1e7, 1000.0, &Settings::face_search_nodes},
+       "LP solves of the optimal-face search before the tree search (a quarter of it when "
+       "cluster rows raised the root bound; 0: none), an integer",
+       0.0, 1e7, 1000.0, &Settings::face_search_nodes},
       {"neighbourhood-lps",
        "LP solves of the neighbourhood search from the lattice start's formation, N >= 48 (0: "
        "none), an integer",

@@ -56,6 +56,9 @@ class BranchAndBound {
   bool branch(long id, const std::vector<Decision>& dec, const OpenNode& node);
   // The result of a search that stopped with status stop and open-node bound bound.
   FormationResult finish(SolveStatus stop, double bound);
+  // The optimal-face search's LP budget: Settings::face_search_nodes, a quarter of it when
+  // cluster rows stay in the root LP (see the definition).
+  long face_search_budget() const;
   // The guided dive from the root towards a new incumbent (Settings::guided_dive).
   void improve_incumbent(const char* source);
   // The neighbourhood search (heuristics.h) from the lattice start's formation, before the tree
@@ -79,6 +82,19 @@ class BranchAndBound {
   bool new_incumbent_ = false;
   ClusterBoundCache formation_cache_;
 };
+
+// Rows that stay raised the root bound: the LP without them has no formation on its optimal
+// face (its pile-ups are what the rows charge for), and the face search rarely finds one on the
+// new face, and then early. Over seeds 1-20 of rect N = 50, 100, 200, star N = 15, 20 and scene
+// N = 10, 15, 20 (main 825f14a), with rows kept it found one on 24 instances, in 6 to 187 LPs
+// (187: scene N = 10 seed 18; 111: rect N = 100 seed 14), and none on 51, 33 of which spent
+// more than 250 LPs on it: up to 0.13 s at scene N = 20, and up to half the time limit at rect
+// N = 200 (LPs of 5-10 ms there). Without kept rows it found one in up to 583 LPs (rect N = 200
+// seed 7).
+long BranchAndBound::face_search_budget() const {
+  const long budget = static_cast<long>(st_.s.face_search_nodes);
+  return st_.model.cluster_cuts.empty() ? budget : std::max(1L, budget / 4);
+}
 
 void BranchAndBound::improve_incumbent(const char* source) {
   if (st_.s.guided_dive == 0 || root_basis_.empty()) return;
@@ -282,8 +298,7 @@ FormationResult BranchAndBound::run() {
     if (admit(0, {}, lp, status, rows)) queue_.push(st_.open[0]->bound, 0);
   }
   if (st_.open[0] && st_.s.face_search_nodes > 0) {
-    const HeuristicStats h =
-        optimal_face_search(st_, *st_.open[0], static_cast<long>(st_.s.face_search_nodes));
+    const HeuristicStats h = optimal_face_search(st_, *st_.open[0], face_search_budget());
     st_.nodes += h.nodes;
     if (std::getenv("FORMBENCH_MILP_TRACE"))
       std::fprintf(stderr, "face search: %ld LPs, %s, root bound %.12g, %.3f s\n", h.nodes,

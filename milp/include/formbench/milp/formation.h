@@ -45,8 +45,8 @@ struct Settings {
   double branching_reliability = 4;
   // Optimal-face search (heuristics.h): LP solves of the depth-first search restricted to the
   // root's optimal face, run before the tree search, and within the first half of
-  // time_limit_s (so the limit can change its outcome before the limit is reached). 0: off. An
-  // integer.
+  // time_limit_s (so the limit can change its outcome before the limit is reached); a quarter
+  // of it when cluster rows stay in the root LP (they raised its bound). 0: off. An integer.
   double face_search_nodes = 1000;
   // Neighbourhood search (heuristics.h): LP solves of the large-neighbourhood search that
   // improves the lattice start's formation before the tree (windows of 12 robots freed, the
