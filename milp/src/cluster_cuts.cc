@@ -69,7 +69,8 @@ struct SubNode {
 
 double cluster_bound(const Model& m, const std::vector<int>& robots, Vec2 lambda, long node_limit,
                      const LpSettings& lps, const std::function<bool()>& out_of_time,
-                     long* lp_count, std::vector<Vec2>* best, double give_up_at, bool* gave_up) {
+                     long* lp_count, std::vector<Vec2>* best, double give_up_at, bool* gave_up,
+                     bool* limited) {
   const Model sm = cluster_model(m, robots, lambda);
   // The interval rows (a robot's hull rows, the order rows, each decision's rows) built once,
   // for every closed leaf's safe bound.
@@ -148,6 +149,7 @@ double cluster_bound(const Model& m, const std::vector<int>& robots, Vec2 lambda
     }
   }
   if (gave_up) *gave_up = upper <= give_up_at;
+  if (limited) *limited = !failed && upper > give_up_at && !queue.empty();
   if (failed) return -HUGE_VAL;
   while (!queue.empty()) {  // node limit: the open nodes' own bounds
     const SubNode& node = nodes[queue.top().second];
@@ -229,7 +231,7 @@ class ClusterBounds {
     bool gave_up = false;
     it->second.z = cluster_bound(
         st_.model, robots, lambda, limit, st_.s.lp, [this] { return st_.out_of_time(); },
-        &stats_->lps, &it->second.best, give_up_at, &gave_up);
+        &stats_->lps, &it->second.best, give_up_at, &gave_up, &it->second.limited);
     Entry e = it->second;
     if (gave_up) cache_.entries.erase(it);
     return e;
@@ -250,23 +252,25 @@ bool row_violated(double z, double value) { return z > value + 1e-7 * (1 + std::
 // dual), so a cluster of robots that start close together (rect, star) spreads for free along
 // the shift and its row is no cut; at half the duals every move costs, and the row is the
 // spreading's cost that the shift does not pay for (rect N = 100: 14 -> 16 of 20 proven). Any
-// lambda gives a valid row. *guide: the cluster's cheapest placement at the duals. Returns false
-// when neither row is violated.
+// lambda gives a valid row. *guide: the cluster's cheapest placement at the duals; *limited
+// (when given): whether the search at the duals stopped at its LP budget. Returns false when
+// neither row is violated.
 bool violated_row(ClusterBounds& zc, const Model& m, const std::vector<int>& c, Vec2 lambda,
                   const Eigen::VectorXd& x, ClusterCut* cut, std::vector<Vec2>* guide,
-                  bool give_up = false) {
+                  bool give_up = false, bool* limited = nullptr) {
   // The row at lam (x's value of its left side: the search's give-up point when give_up).
   auto row_at = [&](Vec2 lam) {
     const double at_x = cluster_value(m, c, lam, x);
     const ClusterBounds::Entry e = zc.get(c, lam, give_up ? at_x : -HUGE_VAL);
     *cut = {c, lam, e.z};
-    return std::make_pair(row_violated(e.z, at_x), e.best);
+    return std::make_tuple(row_violated(e.z, at_x), e.best, e.limited);
   };
-  const auto [cuts, best] = row_at(lambda);
+  const auto [cuts, best, limited_at_lambda] = row_at(lambda);
   *guide = best;
+  if (limited) *limited = limited_at_lambda;
   if (cuts) return true;
   if (lambda.x == 0 && lambda.y == 0) return false;
-  return row_at(lambda * 0.5).first;
+  return std::get<0>(row_at(lambda * 0.5));
 }
 
 // The contact groups of a formation q (see add_formation_cluster_cuts).
@@ -312,12 +316,16 @@ int add_formation_cluster_cuts(SearchState& st, const Eigen::VectorXd& x_formati
       continue;
     ClusterCut cut;
     std::vector<Vec2> best;
-    if (violated_row(zc, m, c, lambda, x, &cut, &best, true)) {
+    bool limited = false;
+    if (violated_row(zc, m, c, lambda, x, &cut, &best, true, &limited)) {
       m.cluster_cuts.push_back(std::move(cut));
       ++added;
       continue;
     }
-    if (may_cut) {  // once more at 10 times the budget, at lambda
+    // Once more at 10 times the budget, at lambda, when the budget is what stopped the search:
+    // one that gave up (found a placement no dearer than x's, so z_C is no more than x's value)
+    // or searched the whole tree would end the same way again, LP for LP.
+    if (may_cut && limited) {
       const double z = zc.get(c, lambda, at_x, 10).z;
       if (row_violated(z, at_x)) {
         m.cluster_cuts.push_back({c, lambda, z});

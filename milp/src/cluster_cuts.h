@@ -50,6 +50,7 @@ struct ClusterBoundCache {
   struct Entry {
     double z = -HUGE_VAL;
     std::vector<Vec2> best;
+    bool limited = false;  // the search stopped at its LP budget (cluster_bound's *limited)
   };
   std::map<std::tuple<std::vector<int>, double, double, long>, Entry> entries;
 };
@@ -61,10 +62,11 @@ struct ClusterBoundCache {
 // which robots a formation has to spread where the duals make moves along the centroid shift
 // free; a formation's groups do. A group is not searched when its row cannot be violated: z_C
 // is at most the formation's own value of the row's left side (x_formation: its LP columns),
-// and the search stops at a placement no dearer than x's. A group whose search at node_limit
-// LPs ends without a row is searched once more at 10 node_limit LPs at lambda (a 9-robot group of
-// scene N = 20 seed 4 needs far more than 2000). Returns the number of rows appended (after the
-// model's existing cluster rows).
+// and the search stops at a placement no dearer than x's. A group whose search at lambda stopped
+// at node_limit LPs without a row is searched once more at 10 node_limit LPs at lambda (a
+// 9-robot group of scene N = 20 seed 4 needs far more than 2000); one whose search gave up or
+// ended is not (the same search again would end the same way). Returns the number of rows
+// appended (after the model's existing cluster rows).
 int add_formation_cluster_cuts(SearchState& st, const Eigen::VectorXd& x_formation, Vec2 lambda,
                                const Eigen::VectorXd& x, long node_limit, size_t max_size,
                                ClusterBoundCache* cache, ClusterCutStats* stats);
@@ -73,9 +75,12 @@ int add_formation_cluster_cuts(SearchState& st, const Eigen::VectorXd& x_formati
 // *best (when given and one is found): the cluster's cheapest placement, in the order of robots.
 // The search stops at node_limit LPs or when out_of_time() (its bound is still valid then), and
 // once it has a placement of value at most give_up_at (*gave_up: then z_C <= give_up_at anyway).
+// *limited: it stopped at node_limit LPs or at the time limit with nodes left open (a larger
+// budget could raise z_C), not by giving up, by failing or with its whole tree searched.
 double cluster_bound(const Model& m, const std::vector<int>& robots, Vec2 lambda, long node_limit,
                      const LpSettings& lps, const std::function<bool()>& out_of_time,
                      long* lp_count, std::vector<Vec2>* best = nullptr,
-                     double give_up_at = -HUGE_VAL, bool* gave_up = nullptr);
+                     double give_up_at = -HUGE_VAL, bool* gave_up = nullptr,
+                     bool* limited = nullptr);
 
 }  // namespace formbench::milp::detail
