@@ -721,6 +721,68 @@ TEST(SearchParts, ClusterBoundIsValidAndTight) {
   EXPECT_GE(stronger, 5);
 }
 
+// cluster_bound says what stopped it: *limited only when its LP budget did (a larger budget
+// could raise z_C), not when it searched its whole tree or gave up at a cheap placement; the
+// incumbent cluster cuts search a group again at 10 times the budget only when it was limited.
+TEST(SearchParts, ClusterBoundSaysWhetherItsBudgetStoppedIt) {
+  const auto never = [] { return false; };
+  int groups = 0;
+  for (int e = 1; e <= 5; ++e) {
+    const Instance inst = e_scene(static_cast<Env>(e), 8, 1);
+    const detail::Model m = detail::make_model(inst);
+    const Vec2 lambda{0.3, -0.2};
+    for (int i = 0; i + 2 < m.n; ++i) {
+      // Three robots whose search is a tree, not the root alone.
+      const std::vector<int> c = {i, i + 1, i + 2};
+      long whole_lps = 0, lps = 0;
+      bool limited = true, gave_up = true;
+      const double whole =
+          detail::cluster_bound(m, c, lambda, 100000, default_lp_settings(), never, &whole_lps,
+                                nullptr, -HUGE_VAL, &gave_up, &limited);
+      EXPECT_FALSE(limited);
+      EXPECT_FALSE(gave_up);
+      if (whole_lps <= 8) continue;
+      SCOPED_TRACE("E" + std::to_string(e) + " robots from " + std::to_string(i));
+      // Half the LPs it needed: stopped by the budget, with a bound no higher.
+      const double part =
+          detail::cluster_bound(m, c, lambda, whole_lps / 2, default_lp_settings(), never, &lps,
+                                nullptr, -HUGE_VAL, &gave_up, &limited);
+      EXPECT_TRUE(limited);
+      EXPECT_FALSE(gave_up);
+      EXPECT_LE(part, whole + 1e-9);
+      // Giving up at any placement (below 1e300): it stops at the first one, not limited.
+      std::vector<Vec2> best;
+      lps = 0;
+      detail::cluster_bound(m, c, lambda, 100000, default_lp_settings(), never, &lps, &best, 1e300,
+                            &gave_up, &limited);
+      EXPECT_TRUE(gave_up);
+      EXPECT_FALSE(limited);
+      EXPECT_EQ(best.size(), c.size());
+      EXPECT_LE(lps, whole_lps);
+      ++groups;
+      break;
+    }
+  }
+  EXPECT_GE(groups, 3);
+}
+
+// With cluster rows in the root LP the optimal-face search gets a quarter of its budget
+// (BranchAndBound::face_search_budget): on benchmark star N = 20 seed 1 (rows kept, no root-cost
+// formation) the search spends its whole budget, and at node limit 1 the result counts the
+// root and its LPs only.
+TEST(SearchParts, FaceSearchTakesAQuarterOfItsBudgetWithClusterRows) {
+  const Instance inst = benchmark_instance(InstanceShape::kStar, 20, 1);
+  Settings s = default_settings();
+  s.node_limit = 1;
+  s.certify = false;
+  s.face_search_nodes = 1000;
+  const FormationResult a = closest_balanced_formation(inst, s);
+  s.face_search_nodes = 2000;
+  const FormationResult b = closest_balanced_formation(inst, s);
+  EXPECT_EQ(a.nodes, 1 + 250);
+  EXPECT_EQ(b.nodes, 1 + 500);
+}
+
 // Cluster cuts change the proof, never the answer: with and without them (and with symmetry
 // off too) E1-E5 scenes at N = 9 have the same certified optimum, and debug-solution mode,
 // given the optimum, sees no node that contains it cut off.
