@@ -83,14 +83,14 @@ class BranchAndBound {
   ClusterBoundCache formation_cache_;
 };
 
-// Rows that stay raised the root bound: the LP without them has no formation on its optimal
-// face (its pile-ups are what the rows charge for), and the face search rarely finds one on the
-// new face, and then early. Over seeds 1-20 of rect N = 50, 100, 200, star N = 15, 20 and scene
-// N = 10, 15, 20 (main 825f14a), with rows kept it found one on 24 instances, in 6 to 187 LPs
-// (187: scene N = 10 seed 18; 111: rect N = 100 seed 14), and none on 51, 33 of which spent
-// more than 250 LPs on it: up to 0.13 s at scene N = 20, and up to half the time limit at rect
-// N = 200 (LPs of 5-10 ms there). Without kept rows it found one in up to 583 LPs (rect N = 200
-// seed 7).
+// Cluster rows stay in the root LP only when they raised its bound (add_cluster_cuts): the LP
+// without them then has no formation on its optimal face (its pile-ups are what the rows
+// charge for), and the face search rarely finds one on the new face, and then early. Over
+// seeds 1-20 of rect N = 50, 100, 200, star N = 15, 20 and scene N = 10, 15, 20 (main
+// 825f14a), with rows kept it found one on 24 instances, in 6 to 187 LPs (187: scene N = 10
+// seed 18; 111: rect N = 100 seed 14), and none on 51, 33 of which spent more than 250 LPs on
+// it: up to 0.13 s at scene N = 20 and 1.2 s at rect N = 200 (1000 LPs there). Without kept
+// rows it found one in up to 583 LPs (rect N = 200 seed 7).
 long BranchAndBound::face_search_budget() const {
   const long budget = static_cast<long>(st_.s.face_search_nodes);
   return st_.model.cluster_cuts.empty() ? budget : std::max(1L, budget / 4);
