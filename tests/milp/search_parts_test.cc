@@ -769,7 +769,7 @@ TEST(SearchParts, ClusterBoundSaysWhetherItsBudgetStoppedIt) {
 // With cluster rows in the root LP the optimal-face search gets a quarter of its budget
 // (BranchAndBound::face_search_budget): on benchmark star N = 20 seed 1 (rows kept, no root-cost
 // formation) the search spends its whole budget, and at node limit 1 the result counts the
-// root and its LPs only.
+// root and its LPs only; without cluster rows it is not cut to a quarter.
 TEST(SearchParts, FaceSearchTakesAQuarterOfItsBudgetWithClusterRows) {
   const Instance inst = benchmark_instance(InstanceShape::kStar, 20, 1);
   Settings s = default_settings();
@@ -781,6 +781,12 @@ TEST(SearchParts, FaceSearchTakesAQuarterOfItsBudgetWithClusterRows) {
   const FormationResult b = closest_balanced_formation(inst, s);
   EXPECT_EQ(a.nodes, 1 + 250);
   EXPECT_EQ(b.nodes, 1 + 500);
+  // Without cluster rows the whole budget: the face (a larger one, of the root without rows)
+  // takes more than a quarter of 1000 LPs before it is exhausted.
+  s.face_search_nodes = 1000;
+  s.cluster_cut_nodes = 0;
+  const FormationResult c = closest_balanced_formation(inst, s);
+  EXPECT_GT(c.nodes, 1 + 250);
 }
 
 // Cluster cuts change the proof, never the answer: with and without them (and with symmetry
