@@ -297,6 +297,14 @@ std::vector<std::vector<int>> contact_groups(const Model& m, const std::vector<V
 
 }  // namespace
 
+bool cluster_rows_hold(const Model& m, size_t from, const Eigen::VectorXd& x, double tol) {
+  for (size_t k = from; k < m.cluster_cuts.size(); ++k) {
+    const ClusterCut& cut = m.cluster_cuts[k];
+    if (cluster_value(m, cut.robots, cut.lambda, x) < cut.rhs - tol) return false;
+  }
+  return true;
+}
+
 int add_formation_cluster_cuts(SearchState& st, const Eigen::VectorXd& x_formation, Vec2 lambda,
                                const Eigen::VectorXd& x, long node_limit, size_t max_size,
                                ClusterBoundCache* cache, ClusterCutStats* stats) {

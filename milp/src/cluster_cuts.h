@@ -71,6 +71,11 @@ int add_formation_cluster_cuts(SearchState& st, const Eigen::VectorXd& x_formati
                                const Eigen::VectorXd& x, long node_limit, size_t max_size,
                                ClusterBoundCache* cache, ClusterCutStats* stats);
 
+// Whether the LP point x (a node LP's columns) meets every cluster row of m from index from on,
+// each within tol of its right-hand side (the LP's primal tolerance: a row it meets that
+// closely is no violation to the LP either).
+bool cluster_rows_hold(const Model& m, size_t from, const Eigen::VectorXd& x, double tol);
+
 // z_C(lambda) of the robots C of model m (a safe lower bound; -infinity when none is found);
 // *best (when given and one is found): the cluster's cheapest placement, in the order of robots.
 // The search stops at node_limit LPs or when out_of_time() (its bound is still valid then), and

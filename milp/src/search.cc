@@ -68,8 +68,8 @@ class BranchAndBound {
   // scenes are below its minimum N now).
   void improve_by_neighbourhoods();
   // Cluster rows for the incumbent's contact groups (cluster_cuts.h), at the root's duals,
-  // inserted into every stored basis and dual; the root re-solved with them (open nodes are
-  // re-solved when popped, run()).
+  // inserted into every stored basis and dual; the root re-solved with them (an open node is
+  // re-solved when popped, run(), if its point violates one of them).
   void incumbent_cluster_cuts();
 
   SearchState st_;
@@ -332,9 +332,18 @@ FormationResult BranchAndBound::run() {
       break;
     }
     std::unique_ptr<OpenNode> node = std::move(st_.open[id]);
+    if (node->cluster_cuts < st_.model.cluster_cuts.size() &&
+        cluster_rows_hold(st_.model, node->cluster_cuts, node->x,
+                          st_.s.lp.primal_feasibility_tolerance)) {
+      // Solved before the incumbent's cluster rows came, and its point meets them: its stored
+      // basis (widened with their logicals basic) is optimal for the LP with them, the point
+      // and the bound stay. Its factor (a dive child's) is of the LP without them.
+      node->cluster_cuts = st_.model.cluster_cuts.size();
+      node->factor.reset();
+    }
     if (node->cluster_cuts < st_.model.cluster_cuts.size()) {
-      // Solved before the incumbent's cluster rows came: its LP again with them (warm, one
-      // LP), then queued by its new bound or pruned.
+      // Solved before the incumbent's cluster rows came and its point violates one: its LP
+      // again with them (warm, one LP), then queued by its new bound or pruned.
       LpResult lp;
       int rows = 0;
       const LpStatus status = solve_node_lp(st_.model, dec, &node->basis, node->rows, st_.s.lp, &lp,

@@ -721,6 +721,44 @@ TEST(SearchParts, ClusterBoundIsValidAndTight) {
   EXPECT_GE(stronger, 5);
 }
 
+// cluster_rows_hold (an open node is not re-solved for new cluster rows its point meets,
+// search.cc): the root LP point of E1-E5 N = 8 scenes against rows whose left side is computed
+// here from the targets (at a root LP point without cut rows a + b is |X - m|), with right-hand
+// sides just below and above it; only the rows from the given index on count, each within tol.
+TEST(SearchParts, ClusterRowsHoldAtPointsThatMeetThem) {
+  int checked = 0;
+  for (int e = 1; e <= 5; ++e) {
+    const Instance inst = e_scene(static_cast<Env>(e), 8, 1);
+    detail::Model m = detail::make_model(inst);
+    LpResult lp;
+    int rows = 0;
+    long it = 0;
+    ASSERT_EQ(detail::solve_node_lp(m, {}, nullptr, 0, default_lp_settings(), &lp, &rows, &it),
+              LpStatus::kOptimal);
+    const std::vector<Vec2> q = detail::targets_of(m, lp.x);
+    const std::vector<int> c = {1, 3, 4};
+    const Vec2 lambda{0.4, -0.7};
+    double v = 0;
+    for (int i : c)
+      v += std::fabs(inst.robots[i].x - q[i].x) + std::fabs(inst.robots[i].y - q[i].y) -
+           lambda.x * q[i].x - lambda.y * q[i].y;
+    SCOPED_TRACE("E" + std::to_string(e) + ", left side " + std::to_string(v));
+    const double tol = 1e-9;
+    m.cluster_cuts = {{c, lambda, v - 1e-3}, {c, lambda, v + 0.5 * tol}};
+    EXPECT_TRUE(detail::cluster_rows_hold(m, 0, lp.x, tol));
+    m.cluster_cuts.push_back({c, lambda, v + 1e-6});  // violated by 1e-6
+    EXPECT_FALSE(detail::cluster_rows_hold(m, 0, lp.x, tol));
+    EXPECT_FALSE(detail::cluster_rows_hold(m, 2, lp.x, tol));
+    EXPECT_TRUE(detail::cluster_rows_hold(m, 3, lp.x, tol));  // no row from index 3 on
+    EXPECT_TRUE(detail::cluster_rows_hold(m, 2, lp.x, 1e-5));
+    m.cluster_cuts = {{c, lambda, v + 1e-3}, {c, lambda, v - 1e-3}};
+    EXPECT_FALSE(detail::cluster_rows_hold(m, 0, lp.x, tol));
+    EXPECT_TRUE(detail::cluster_rows_hold(m, 1, lp.x, tol));
+    ++checked;
+  }
+  EXPECT_EQ(checked, 5);
+}
+
 // cluster_bound says what stopped it: *limited only when its LP budget did (a larger budget
 // could raise z_C), not when it searched its whole tree or gave up at a cheap placement; the
 // incumbent cluster cuts search a group again at 10 times the budget only when it was limited.
