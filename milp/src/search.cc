@@ -337,9 +337,9 @@ FormationResult BranchAndBound::run() {
                           st_.s.lp.primal_feasibility_tolerance)) {
       // Solved before the incumbent's cluster rows came, and its point meets them: its stored
       // basis (widened with their logicals basic) is optimal for the LP with them, the point
-      // and the bound stay. Its factor (a dive child's) is of the LP without them.
+      // and the bound stay. (A factor it kept is of the LP without them: choose_branching
+      // takes a factor only when its rows and basis are the node's.)
       node->cluster_cuts = st_.model.cluster_cuts.size();
-      node->factor.reset();
     }
     if (node->cluster_cuts < st_.model.cluster_cuts.size()) {
       // Solved before the incumbent's cluster rows came and its point violates one: its LP
