@@ -265,7 +265,7 @@ std::vector<Branching> candidates(const Model& m, const std::vector<Decision>& d
 }  // namespace
 
 std::vector<ChildLp> solve_children(SearchState& st, const std::vector<Decision>& base,
-                                    const LpData<double>& base_lp, const OpenNode& node,
+                                    const ChildProblems& problems, const OpenNode& node,
                                     const Branching& b, const BasisFactor* factor, bool* stopped) {
   std::vector<ChildLp> out;
   for (const Decision& c : children_of(st.model, b)) {
@@ -277,9 +277,8 @@ std::vector<ChildLp> solve_children(SearchState& st, const std::vector<Decision>
     ch.decision = c;
     std::vector<Decision> cdec = base;
     cdec.push_back(c);
-    ch.status =
-        solve_node_lp(extend_lp(st.model, base_lp, cdec, base.size()), &node.basis, node.rows,
-                      st.s.lp, &ch.lp, &ch.rows, &st.lp_iterations, factor, &ch.factor);
+    ch.status = solve_child_lp(problems, cdec, &node.basis, node.rows, st.s.lp, &ch.lp, &ch.rows,
+                               &st.lp_iterations, factor, &ch.factor);
     out.push_back(std::move(ch));
   }
   return out;
@@ -368,24 +367,25 @@ bool estimated_from_pseudocost(const SearchState& st, const OpenNode& node, cons
 }  // namespace
 
 BranchChoice choose_branching(SearchState& st, const std::vector<Decision>& base,
-                              const OpenNode& node, const std::vector<Vec2>& q,
-                              const Branching& first) {
+                              const LpData<double>& base_lp, const OpenNode& node,
+                              const std::vector<Vec2>& q, const Branching& first) {
   BranchChoice best;
   best.b = first;
-  // The node's LP, built once: its factor and its children's LPs (extend_lp) come from it.
-  const LpData<double> base_lp = build_lp<double>(st.model, base);
+  // The node's LP (built once, BranchAndBound::branch): its factor and its children's problems
+  // come from it.
+  const ChildProblems problems(st.model, base_lp, base.size());
   // The node's own factor when its solve kept one (the dive child, BranchAndBound::branch; bound
-  // tightenings change no row, so its B^-1 is base_lp's), else factored here.
+  // tightenings change no row, so its B^-1 is the node problem's), else factored here.
   BasisFactor f;
   const BasisFactor* factor = nullptr;
-  if (node.factor && node.factor->rows == static_cast<int>(base_lp.rows.size()) &&
+  if (node.factor && node.factor->rows == problems.base().num_rows() &&
       node.factor->basis == node.basis)
     factor = node.factor.get();
-  else if (factor_node(base_lp, node.basis, st.s.lp, &f))
+  else if (factor_node(problems, node.basis, st.s.lp, &f))
     factor = &f;
   const size_t limit = static_cast<size_t>(st.s.strong_branching_candidates);
   if (limit <= 1) {
-    best.children = solve_children(st, base, base_lp, node, first, factor, &best.stopped);
+    best.children = solve_children(st, base, problems, node, first, factor, &best.stopped);
     return best;
   }
   const int reliable = static_cast<int>(st.s.branching_reliability);
@@ -399,7 +399,7 @@ BranchChoice choose_branching(SearchState& st, const std::vector<Decision>& base
         best.children.clear();  // solved below
       }
     } else {
-      std::vector<ChildLp> ch = solve_children(st, base, base_lp, node, b, factor, &best.stopped);
+      std::vector<ChildLp> ch = solve_children(st, base, problems, node, b, factor, &best.stopped);
       if (best.stopped) return best;
       if (reliable > 0) record(st, node, b, ch);
       cost = estimated_subtrees(st, node, ch);
@@ -412,7 +412,7 @@ BranchChoice choose_branching(SearchState& st, const std::vector<Decision>& base
     if (cost == 0) break;  // every child closes
   }
   if (best.children.empty()) {
-    best.children = solve_children(st, base, base_lp, node, best.b, factor, &best.stopped);
+    best.children = solve_children(st, base, problems, node, best.b, factor, &best.stopped);
     if (best.stopped) return best;
     if (reliable > 0) record(st, node, best.b, best.children);
   }

@@ -8,6 +8,7 @@
 
 #include "formbench/milp/dual_simplex.h"
 #include "model.h"
+#include "node_lp.h"
 #include "search.h"
 
 namespace formbench::milp::detail {
@@ -62,9 +63,9 @@ struct ChildLp {
 // The children of branching b at the open node (decisions base: the node's path plus its
 // bound tightenings), each LP solved (from the node's factored basis when factor is given).
 // Out of time before the last child: *stopped (when given) is set and the list is partial.
-// base_lp is build_lp(base): the children's LPs extend it (extend_lp).
+// problems are made from build_lp(base): the children's problems extend its.
 std::vector<ChildLp> solve_children(SearchState& st, const std::vector<Decision>& base,
-                                    const LpData<double>& base_lp, const OpenNode& node,
+                                    const ChildProblems& problems, const OpenNode& node,
                                     const Branching& b, const BasisFactor* factor = nullptr,
                                     bool* stopped = nullptr);
 
@@ -86,14 +87,15 @@ double estimated_subtrees(const SearchState& st, const OpenNode& node,
 // violation now) without solving them; every solved candidate adds to its pseudocosts.
 // stopped: the time ran out while a candidate's children were solved (a region split of a
 // footprint with thousands of convex pieces has thousands); the node is not branched then.
+// base_lp is build_lp(base).
 struct BranchChoice {
   Branching b;
   std::vector<ChildLp> children;
   bool stopped = false;
 };
 BranchChoice choose_branching(SearchState& st, const std::vector<Decision>& base,
-                              const OpenNode& node, const std::vector<Vec2>& q,
-                              const Branching& first);
+                              const LpData<double>& base_lp, const OpenNode& node,
+                              const std::vector<Vec2>& q, const Branching& first);
 
 // The children's decisions of branching b.
 std::vector<Decision> children_of(const Model& m, const Branching& b);

@@ -132,18 +132,17 @@ double cluster_bound(const Model& m, const std::vector<int>& robots, Vec2 lambda
       continue;
     }
     // The node's LP is built and its basis factored once (not once per child): the children's
-    // LPs extend it (extend_lp) and start from the factor.
-    const LpData<double> node_lp = build_lp<double>(sm, node.dec);
+    // problems extend its (ChildProblems) and start from the factor.
+    const ChildProblems problems(sm, build_lp<double>(sm, node.dec), node.dec.size());
     BasisFactor f;
-    const BasisFactor* factor = factor_node(node_lp, node.basis, lps, &f) ? &f : nullptr;
+    const BasisFactor* factor = factor_node(problems, node.basis, lps, &f) ? &f : nullptr;
     for (const Decision& c : children) {
       std::vector<Decision> cdec = node.dec;
       cdec.push_back(c);
       LpResult r;
       int rows = 0;
       const LpStatus status =
-          solve_node_lp(extend_lp(sm, node_lp, cdec, node.dec.size()), &node.basis, node.rows, lps,
-                        &r, &rows, &iterations, factor);
+          solve_child_lp(problems, cdec, &node.basis, node.rows, lps, &r, &rows, &iterations, factor);
       ++used;
       admit(std::move(cdec), r, status, rows);
     }

@@ -443,26 +443,13 @@ LpData<T> node_independent_rows(const Model& m) {
   return lp;
 }
 
-// The LP of decisions whose first parent_decisions entries are the decisions parent was built
-// for (build_lp at margin 0), from parent's rows (copied) and the other decisions' rows; the
-// columns are built again (their bounds depend on every decision). The same LP as
-// build_lp(m, decisions), to the bit, for the children of a node without building its rows
-// once per child.
+// lp's columns (bounds, costs, offset, empty) built again for decisions, which add no rows to
+// those lp was built for (column bounds): then lp is build_lp(m, decisions), to the bit.
 template <class T>
-LpData<T> extend_lp(const Model& m, const LpData<T>& parent, const std::vector<Decision>& decisions,
-                    size_t parent_decisions) {
-  LpData<T> lp;
-  lp.cols = 4 * m.n;
-  add_columns(m, decisions, T(0), &lp);
-  lp.rows = parent.rows;
-  lp.row_lo = parent.row_lo;
-  lp.row_hi = parent.row_hi;
-  lp.row_lo_inf = parent.row_lo_inf;
-  lp.row_hi_inf = parent.row_hi_inf;
-  const std::vector<Decision> added(decisions.begin() + static_cast<long>(parent_decisions),
-                                    decisions.end());
-  add_decision_rows(m, added, T(0), &lp);
-  return lp;
+void rebuild_columns(const Model& m, const std::vector<Decision>& decisions, LpData<T>* lp) {
+  lp->offset = T(0);
+  lp->empty = false;
+  add_columns(m, decisions, T(0), lp);
 }
 
 // The LP of a node: the relaxation (bounding box, centroid rows) plus the node's

@@ -1,5 +1,6 @@
 #include "node_lp.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace formbench::milp::detail {
@@ -36,6 +37,17 @@ LpProblem to_problem(const LpData<double>& d) {
   return p;
 }
 
+namespace {
+
+// A node whose box is empty: infeasible, with no Farkas ray.
+LpStatus empty_box(LpResult* out) {
+  out->status = LpStatus::kInfeasible;
+  out->row_dual.resize(0);
+  return LpStatus::kInfeasible;
+}
+
+}  // namespace
+
 std::vector<Vec2> targets_of(const Model& m, const Eigen::VectorXd& x) {
   std::vector<Vec2> t(m.n);
   for (int i = 0; i < m.n; ++i)
@@ -54,23 +66,97 @@ LpStatus solve_node_lp(const Model& m, const std::vector<Decision>& dec, const B
 LpStatus solve_node_lp(const LpData<double>& data, const Basis* parent, int parent_rows,
                        const LpSettings& lps, LpResult* out, int* rows, long* iterations,
                        const BasisFactor* factor, BasisFactor* final_factor) {
-  *rows = static_cast<int>(data.rows.size());
   if (data.empty) {
-    out->status = LpStatus::kInfeasible;
-    out->row_dual.resize(0);
-    return LpStatus::kInfeasible;
+    *rows = static_cast<int>(data.rows.size());
+    return empty_box(out);
   }
-  const LpProblem p = to_problem(data);
+  return solve_node_problem(to_problem(data), data.offset, parent, parent_rows, lps, out, rows,
+                            iterations, factor, final_factor);
+}
+
+LpStatus solve_node_problem(const LpProblem& p, double offset, const Basis* parent,
+                            int parent_rows, const LpSettings& lps, LpResult* out, int* rows,
+                            long* iterations, const BasisFactor* factor,
+                            BasisFactor* final_factor) {
+  *rows = p.num_rows();
   Basis warm;
-  if (parent) warm = extend_basis(*parent, data.cols, parent_rows, *rows);
+  if (parent) warm = extend_basis(*parent, p.num_cols(), parent_rows, *rows);
   *out = solve_lp(p, parent ? &warm : nullptr, lps, parent ? factor : nullptr, final_factor);
   if (out->status == LpStatus::kNumericalTrouble || out->status == LpStatus::kIterationLimit) {
     *iterations += out->iterations;
     *out = solve_lp(p, nullptr, lps, nullptr, final_factor);  // cold retry
   }
   *iterations += out->iterations;
-  if (out->status == LpStatus::kOptimal) out->objective += data.offset;
+  if (out->status == LpStatus::kOptimal) out->objective += offset;
   return out->status;
+}
+
+LpStatus solve_child_lp(const ChildProblems& problems, const std::vector<Decision>& decisions,
+                        const Basis* parent, int parent_rows, const LpSettings& lps,
+                        LpResult* out, int* rows, long* iterations, const BasisFactor* factor,
+                        BasisFactor* final_factor) {
+  LpProblem p;
+  double offset = 0;
+  if (!problems.child(decisions, &p, &offset)) {
+    *rows = p.num_rows();
+    return empty_box(out);
+  }
+  return solve_node_problem(p, offset, parent, parent_rows, lps, out, rows, iterations, factor,
+                            final_factor);
+}
+
+ChildProblems::ChildProblems(const Model& m, const LpData<double>& base, size_t base_decisions)
+    : m_(m), base_(to_problem(base)), base_empty_(base.empty), base_decisions_(base_decisions) {}
+
+bool ChildProblems::child(const std::vector<Decision>& decisions, LpProblem* out,
+                          double* offset) const {
+  // The columns again (their bounds depend on every decision), the child's own rows alone.
+  LpData<double> lp;
+  lp.cols = 4 * m_.n;
+  add_columns(m_, decisions, 0.0, &lp);
+  const std::vector<Decision> added(decisions.begin() + static_cast<long>(base_decisions_),
+                                    decisions.end());
+  add_decision_rows(m_, added, 0.0, &lp);
+  const SparseColumns& a = base_.sparse;
+  const int extra = static_cast<int>(lp.rows.size());
+  SparseColumns& o = out->sparse;
+  o.used = true;
+  o.rows = a.rows + extra;
+  o.cols = a.cols;
+  if (lp.empty) return false;
+  // Each column: the node's entries, then the added rows' (rows in increasing order within a
+  // column, as to_problem orders them).
+  o.start.assign(a.cols + 1, 0);
+  for (int r = 0; r < extra; ++r)
+    for (const auto& entry : lp.rows[r]) ++o.start[entry.first + 1];
+  for (int c = 0; c < a.cols; ++c) o.start[c + 1] += o.start[c] + (a.start[c + 1] - a.start[c]);
+  o.index.resize(o.start[a.cols]);
+  o.value.resize(o.start[a.cols]);
+  std::vector<int> fill(a.cols);
+  for (int c = 0; c < a.cols; ++c) {
+    const int n = a.start[c + 1] - a.start[c];
+    std::copy_n(a.index.begin() + a.start[c], n, o.index.begin() + o.start[c]);
+    std::copy_n(a.value.begin() + a.start[c], n, o.value.begin() + o.start[c]);
+    fill[c] = o.start[c] + n;
+  }
+  for (int r = 0; r < extra; ++r)
+    for (const auto& [c, v] : lp.rows[r]) {
+      o.index[fill[c]] = a.rows + r;
+      o.value[fill[c]++] = v;
+    }
+  out->cost = Eigen::Map<const Eigen::VectorXd>(lp.col_cost.data(), lp.cols);
+  out->col_lower = Eigen::Map<const Eigen::VectorXd>(lp.col_lo.data(), lp.cols);
+  out->col_upper = Eigen::Map<const Eigen::VectorXd>(lp.col_hi.data(), lp.cols);
+  out->row_lower.resize(o.rows);
+  out->row_upper.resize(o.rows);
+  out->row_lower.head(a.rows) = base_.row_lower;
+  out->row_upper.head(a.rows) = base_.row_upper;
+  for (int r = 0; r < extra; ++r) {
+    out->row_lower[a.rows + r] = lp.row_lo_inf[r] ? -HUGE_VAL : lp.row_lo[r];
+    out->row_upper[a.rows + r] = lp.row_hi_inf[r] ? HUGE_VAL : lp.row_hi[r];
+  }
+  *offset = lp.offset;
+  return true;
 }
 
 bool factor_node(const Model& m, const std::vector<Decision>& dec, const Basis& basis,
@@ -82,6 +168,12 @@ bool factor_node(const LpData<double>& data, const Basis& basis, const LpSetting
                  BasisFactor* out) {
   if (data.empty) return false;
   return factor_basis(to_problem(data), basis, lps, out);
+}
+
+bool factor_node(const ChildProblems& problems, const Basis& basis, const LpSettings& lps,
+                 BasisFactor* out) {
+  if (problems.base_empty()) return false;
+  return factor_basis(problems.base(), basis, lps, out);
 }
 
 }  // namespace formbench::milp::detail

@@ -31,13 +31,12 @@ void keep_part(SearchState& st, const std::vector<Decision>& dec, const Decision
 }  // namespace
 
 std::vector<Decision> reduced_cost_tightening(SearchState& st, const std::vector<Decision>& dec,
-                                              const OpenNode& node) {
+                                              const OpenNode& node, const LpData<double>& lp) {
   std::vector<Decision> out;
   const double u = st.incumbent.value;
   if (st.s.reduced_cost_tightening == 0 || u == HUGE_VAL) return out;
   const double gap = u - node.bound;
   if (!(gap > 0)) return out;
-  const LpData<double> lp = build_lp<double>(st.model, dec);
   if (lp.empty || static_cast<Eigen::Index>(lp.rows.size()) != node.dual.size()) return out;
   const std::vector<double> d = reduced_costs(st.model, dec, node.dual);
   for (int c = 0; c < lp.cols; ++c) {

@@ -15,8 +15,8 @@
 namespace formbench::milp::detail {
 
 // The kColumnBound decisions that tighten the open node (decisions dec) against the
-// incumbent; the closed parts' safe bounds are folded into st.safe_bound.
+// incumbent; the closed parts' safe bounds are folded into st.safe_bound. lp is build_lp(dec).
 std::vector<Decision> reduced_cost_tightening(SearchState& st, const std::vector<Decision>& dec,
-                                              const OpenNode& node);
+                                              const OpenNode& node, const LpData<double>& lp);
 
 }  // namespace formbench::milp::detail

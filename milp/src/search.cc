@@ -218,10 +218,13 @@ bool BranchAndBound::admit(long id, const std::vector<Decision>& dec, LpResult& 
 bool BranchAndBound::branch(long id, const std::vector<Decision>& dec, const OpenNode& node) {
   const std::vector<Vec2> q = targets_of(st_.model, node.x);
   const Branching first = find_violation(st_.model, dec, q, st_.s.feasibility_tolerance);
-  const std::vector<Decision> tightened = reduced_cost_tightening(st_, dec, node);
+  // The node's LP, built once for the tightening and the branching: column bounds add no rows.
+  LpData<double> lp = build_lp<double>(st_.model, dec);
+  const std::vector<Decision> tightened = reduced_cost_tightening(st_, dec, node, lp);
   std::vector<Decision> base = dec;
   base.insert(base.end(), tightened.begin(), tightened.end());
-  BranchChoice choice = choose_branching(st_, base, node, q, first);
+  if (!tightened.empty()) rebuild_columns(st_.model, base, &lp);
+  BranchChoice choice = choose_branching(st_, base, lp, node, q, first);
   if (choice.stopped) return false;
   long best_child = -1;
   BasisFactor* best_factor = nullptr;

@@ -462,29 +462,29 @@ TEST(SearchParts, ClosePairsAreEveryViolatedPair) {
   EXPECT_GT(found, 1000);
 }
 
-void expect_same_lp(const detail::LpData<double>& a, const detail::LpData<double>& b) {
-  ASSERT_EQ(a.cols, b.cols);
-  EXPECT_EQ(a.col_lo, b.col_lo);
-  EXPECT_EQ(a.col_hi, b.col_hi);
-  EXPECT_EQ(a.col_cost, b.col_cost);
-  EXPECT_EQ(a.offset, b.offset);
-  EXPECT_EQ(a.empty, b.empty);
-  ASSERT_EQ(a.rows.size(), b.rows.size());
-  for (size_t r = 0; r < a.rows.size(); ++r)
-    EXPECT_TRUE(std::equal(a.rows[r].begin(), a.rows[r].end(), b.rows[r].begin(), b.rows[r].end()))
-        << "row " << r;
-  EXPECT_EQ(a.row_lo, b.row_lo);
-  EXPECT_EQ(a.row_hi, b.row_hi);
-  EXPECT_EQ(a.row_lo_inf, b.row_lo_inf);
-  EXPECT_EQ(a.row_hi_inf, b.row_hi_inf);
+void expect_same_problem(const LpProblem& a, const LpProblem& b) {
+  ASSERT_TRUE(a.sparse.used && b.sparse.used);
+  ASSERT_EQ(a.num_rows(), b.num_rows());
+  ASSERT_EQ(a.num_cols(), b.num_cols());
+  EXPECT_EQ(a.sparse.start, b.sparse.start);
+  EXPECT_EQ(a.sparse.index, b.sparse.index);
+  EXPECT_EQ(a.sparse.value, b.sparse.value);
+  auto same = [](const Eigen::VectorXd& u, const Eigen::VectorXd& v) {
+    return u.size() == v.size() && std::equal(u.begin(), u.end(), v.begin());
+  };
+  EXPECT_TRUE(same(a.cost, b.cost));
+  EXPECT_TRUE(same(a.col_lower, b.col_lower));
+  EXPECT_TRUE(same(a.col_upper, b.col_upper));
+  EXPECT_TRUE(same(a.row_lower, b.row_lower));
+  EXPECT_TRUE(same(a.row_upper, b.row_upper));
 }
 
-// A child's LP extended from its parent's (extend_lp: the parent's rows copied, the child's
-// decisions' rows appended, the columns built again) is the LP build_lp builds whole, to the
-// bit: along random dives on rectangle unions, stars with cavities (outer-piece and hole-edge
-// decisions) and E scenes, every child of every branching, with a column bound among the
-// decisions now and then and one or two decisions added.
-TEST(SearchParts, ExtendedLpsAreTheLpsBuiltWhole) {
+// A child's problem made from its parent's (ChildProblems: the parent's problem's columns
+// extended by the child's decisions' rows, the column bounds built again) is to_problem of the
+// LP build_lp builds whole, to the bit: along random dives on rectangle unions, stars with
+// cavities (outer-piece and hole-edge decisions) and E scenes, every child of every branching,
+// with a column bound among the decisions now and then and one or two decisions added.
+TEST(SearchParts, ChildProblemsAreTheProblemsBuiltWhole) {
   Rng rng(43);
   int children = 0, empty = 0, kinds_seen[5] = {0, 0, 0, 0, 0};
   for (std::uint64_t seed = 1; seed <= 3; ++seed) {
@@ -506,6 +506,7 @@ TEST(SearchParts, ExtendedLpsAreTheLpsBuiltWhole) {
               detail::find_violation(m, dec, detail::targets_of(m, lp.x), 1e-9);
           if (b.i < 0) break;
           const std::vector<detail::Decision> ch = detail::children_of(m, b);
+          const detail::ChildProblems problems(m, parent, dec.size());
           for (const detail::Decision& c : ch) {
             std::vector<detail::Decision> cdec = dec;
             cdec.push_back(c);
@@ -514,7 +515,15 @@ TEST(SearchParts, ExtendedLpsAreTheLpsBuiltWhole) {
                               static_cast<int>(rng.uniform_int(0, 4 * m.n - 1)),
                               static_cast<int>(rng.uniform_int(0, 1)), 0, rng.uniform(0, 0.3)});
             const detail::LpData<double> whole = detail::build_lp<double>(m, cdec);
-            expect_same_lp(detail::extend_lp(m, parent, cdec, dec.size()), whole);
+            LpProblem got;
+            double offset = -1;
+            const bool made = problems.child(cdec, &got, &offset);
+            EXPECT_EQ(made, !whole.empty);
+            EXPECT_EQ(got.num_rows(), static_cast<int>(whole.rows.size()));
+            if (made) {
+              expect_same_problem(got, detail::to_problem(whole));
+              EXPECT_EQ(offset, whole.offset);
+            }
             ++children;
             empty += whole.empty;
             for (size_t d = dec.size(); d < cdec.size(); ++d) ++kinds_seen[cdec[d].kind];
