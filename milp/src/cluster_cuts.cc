@@ -141,8 +141,8 @@ double cluster_bound(const Model& m, const std::vector<int>& robots, Vec2 lambda
       cdec.push_back(c);
       LpResult r;
       int rows = 0;
-      const LpStatus status =
-          solve_child_lp(problems, cdec, &node.basis, node.rows, lps, &r, &rows, &iterations, factor);
+      const LpStatus status = solve_child_lp(problems, cdec, &node.basis, node.rows, lps, &r, &rows,
+                                             &iterations, factor);
       ++used;
       admit(std::move(cdec), r, status, rows);
     }

@@ -232,8 +232,10 @@ struct IntervalNodeLp {
 
   IntervalNodeLp(const Model& m, const std::vector<Decision>& decisions, IntervalRowsCache* cache) {
     if (cache && cache->node_rows(m, decisions, &blocks)) {
-      own.cols = 4 * m.n;
-      add_columns(m, decisions, Interval(0), &own);
+      if (!cache->node_columns(m, decisions, &own)) {
+        own.cols = 4 * m.n;
+        add_columns(m, decisions, Interval(0), &own);
+      }
     } else {
       own = build_lp<Interval>(m, decisions);
       blocks.assign(1, &own);
@@ -335,6 +337,49 @@ void IntervalRowsCache::check_model(const Model& m) {
   facets_ = m.facets;
   spacing_ = m.spacing;
   std::copy(pieces, pieces + 3, pieces_);
+}
+
+bool IntervalRowsCache::node_columns(const Model& m, const std::vector<Decision>& decisions,
+                                     LpData<Interval>* own) {
+  auto same = [](const std::vector<Vec2>& a, const std::vector<Vec2>& b) {
+    return std::equal(a.begin(), a.end(), b.begin(), b.end(),
+                      [](Vec2 p, Vec2 q) { return p.x == q.x && p.y == q.y; });
+  };
+  auto same_point = [](Vec2 p, Vec2 q) { return p.x == q.x && p.y == q.y; };
+  if (!columns_built_ || !same(columns_start_, m.start) || !same(columns_anchor_, m.anchor) ||
+      !same_point(columns_bbox_.min, m.bbox.min) || !same_point(columns_bbox_.max, m.bbox.max) ||
+      !same_point(columns_lambda_, m.lambda)) {
+    bool& undecided = IntervalFlag::undecided();
+    const bool before = undecided;
+    undecided = false;
+    columns_ = LpData<Interval>{};
+    columns_.cols = 4 * m.n;
+    add_columns(m, std::vector<Decision>{}, Interval(0), &columns_);
+    columns_decided_ = !undecided;
+    undecided = before;
+    columns_built_ = true;
+    columns_start_ = m.start;
+    columns_anchor_ = m.anchor;
+    columns_bbox_ = m.bbox;
+    columns_lambda_ = m.lambda;
+  }
+  if (!columns_decided_) return false;
+  own->cols = columns_.cols;
+  own->col_lo = columns_.col_lo;
+  own->col_hi = columns_.col_hi;
+  own->col_cost = columns_.col_cost;
+  own->offset = columns_.offset;
+  own->empty = columns_.empty;
+  touched_.assign(static_cast<size_t>(m.n), 0);
+  for (const Decision& d : decisions) {
+    if ((d.kind != Decision::kRegion && d.kind != Decision::kOuter) || touched_[d.i]) continue;
+    touched_[d.i] = 1;
+    Interval lo[2], hi[2];
+    robot_interval(m, decisions, d.i, Interval(0), lo, hi);
+    for (int c = 0; c < 2; ++c) set_robot_columns(m, d.i, c, lo[c], hi[c], own);
+  }
+  apply_column_bounds(decisions, own);
+  return true;
 }
 
 bool IntervalRowsCache::node_rows(const Model& m, const std::vector<Decision>& decisions,

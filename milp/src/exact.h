@@ -44,6 +44,11 @@ class IntervalRowsCache {
   // decisions have none). False when some block is undecided (then build the LP whole).
   bool node_rows(const Model& m, const std::vector<Decision>& decisions,
                  std::vector<const LpData<Interval>*>* blocks);
+  // The node LP's columns, add_columns<Interval> at margin 0, into *own: the costs, the offset
+  // and the columns of robots without a region decision kept (they depend on the start
+  // points, anchors, bounding box and lambda only: compared on every call), the others built.
+  // False when the kept ones could not be decided (then build them whole).
+  bool node_columns(const Model& m, const std::vector<Decision>& decisions, LpData<Interval>* own);
 
  private:
   struct Key {
@@ -66,6 +71,13 @@ class IntervalRowsCache {
   std::vector<std::pair<int, int>> hull_cuts_;
   std::vector<ClusterCut> cluster_cuts_;
   LpData<Interval> rows_;
+  // node_columns' kept columns and what they depend on.
+  bool columns_built_ = false, columns_decided_ = false;
+  LpData<Interval> columns_;
+  std::vector<Vec2> columns_start_, columns_anchor_;
+  Box columns_bbox_{};
+  Vec2 columns_lambda_{0, 0};
+  std::vector<char> touched_;
   // What the rows depend on besides the rings and the cuts: checked on every call.
   std::vector<Vec2> anchor_, facets_;
   Vec2 com_{0, 0};

@@ -207,6 +207,100 @@ void add_ring_rows(const Ring& ring, int i, const Model& m, T margin, LpData<T>*
   }
 }
 
+// The columns' costs and the objective constant (decision-independent): |p - q| - lambda q
+// with q = m + a - b, so a costs 1 - lambda and b 1 + lambda, and the constant is
+// sum |p - m| - lambda . m.
+template <class T>
+void add_costs_and_offset(const Model& m, LpData<T>* out) {
+  LpData<T>& lp = *out;
+  lp.col_cost.assign(lp.cols, T(1));
+  const bool linear_term = m.lambda.x != 0 || m.lambda.y != 0;
+  if (linear_term)
+    for (int i = 0; i < m.n; ++i)
+      for (int c = 0; c < 2; ++c) {
+        // Both rounded to double first so that every scalar type has the same LP
+        // (cluster_cuts.h).
+        const double l = c == 0 ? m.lambda.x : m.lambda.y;
+        lp.col_cost[col_a(i, c)] = T(1.0 - l);
+        lp.col_cost[col_b(i, c)] = T(1.0 + l);
+        lp.offset -= T(l) * T(c == 0 ? m.anchor[i].x : m.anchor[i].y);
+      }
+  for (int i = 0; i < m.n; ++i) {
+    const double pc[2] = {m.start[i].x, m.start[i].y};
+    const double mc[2] = {m.anchor[i].x, m.anchor[i].y};
+    for (int c = 0; c < 2; ++c) {
+      const T dev = T(pc[c]) - T(mc[c]);
+      lp.offset += dev < 0 ? T(-dev) : T(dev);
+    }
+  }
+}
+
+// Robot i's X interval in coordinate c (0 x, 1 y): F's bounding box, then the boxes of the
+// region decisions on robot i among decisions, in order (shrunk by margin).
+template <class T>
+void robot_interval(const Model& m, const std::vector<Decision>& decisions, int i, T margin,
+                    T lo[2], T hi[2]) {
+  lo[0] = T(m.bbox.min.x);
+  hi[0] = T(m.bbox.max.x);
+  lo[1] = T(m.bbox.min.y);
+  hi[1] = T(m.bbox.max.y);
+  for (const Decision& d : decisions) {
+    if (d.i != i || (d.kind != Decision::kRegion && d.kind != Decision::kOuter)) continue;
+    const Box& b = d.kind == Decision::kRegion ? m.regions[d.k].box : m.outer_pieces[d.k].box;
+    lo[0] = std::max<T>(lo[0], T(b.min.x) + margin);
+    hi[0] = std::min<T>(hi[0], T(b.max.x) - margin);
+    lo[1] = std::max<T>(lo[1], T(b.min.y) + margin);
+    hi[1] = std::min<T>(hi[1], T(b.max.y) - margin);
+  }
+}
+
+// Robot i's columns a and b in coordinate c for X in [l, u] (X = anchor + a - b); an empty
+// interval makes lp empty and fixes them at 0.
+template <class T>
+void set_robot_columns(const Model& m, int i, int c, const T& l, const T& u, LpData<T>* out) {
+  LpData<T>& lp = *out;
+  const T mm = T(c == 0 ? m.anchor[i].x : m.anchor[i].y);
+  if (l > u) {
+    lp.empty = true;
+    lp.col_lo[col_a(i, c)] = lp.col_hi[col_a(i, c)] = T(0);
+    lp.col_lo[col_b(i, c)] = lp.col_hi[col_b(i, c)] = T(0);
+  } else if (mm < l) {
+    lp.col_lo[col_a(i, c)] = l - mm;
+    lp.col_hi[col_a(i, c)] = u - mm;
+    lp.col_lo[col_b(i, c)] = lp.col_hi[col_b(i, c)] = T(0);
+  } else if (mm > u) {
+    lp.col_lo[col_a(i, c)] = lp.col_hi[col_a(i, c)] = T(0);
+    lp.col_lo[col_b(i, c)] = mm - u;
+    lp.col_hi[col_b(i, c)] = mm - l;
+  } else {
+    lp.col_lo[col_a(i, c)] = T(0);
+    lp.col_hi[col_a(i, c)] = u - mm;
+    lp.col_lo[col_b(i, c)] = T(0);
+    lp.col_hi[col_b(i, c)] = mm - l;
+  }
+}
+
+// The column-bound decisions on lp's columns (then an empty column makes lp empty).
+template <class T>
+void apply_column_bounds(const std::vector<Decision>& decisions, LpData<T>* out) {
+  LpData<T>& lp = *out;
+  bool column_bounds = false;
+  for (const Decision& d : decisions) {
+    if (d.kind != Decision::kColumnBound) continue;
+    column_bounds = true;
+    if (d.j == 0)
+      lp.col_hi[d.i] = std::min<T>(lp.col_hi[d.i], T(d.v));
+    else
+      lp.col_lo[d.i] = std::max<T>(lp.col_lo[d.i], T(d.v));
+  }
+  if (column_bounds)
+    for (int c = 0; c < lp.cols; ++c)
+      if (lp.col_lo[c] > lp.col_hi[c]) {
+        lp.empty = true;
+        lp.col_lo[c] = lp.col_hi[c];
+      }
+}
+
 // Column bounds, costs and the constant offset: each X boxed to F's bounding box, then to
 // the boxes of the node's region decisions (shrunk by margin), then the column-bound decisions.
 template <class T>
@@ -230,60 +324,10 @@ void add_columns(const Model& m, const std::vector<Decision>& decisions, T margi
   }
   lp.col_lo.resize(lp.cols);
   lp.col_hi.resize(lp.cols);
-  lp.col_cost.assign(lp.cols, T(1));
-  const bool linear_term = m.lambda.x != 0 || m.lambda.y != 0;
-  if (linear_term)
-    for (int i = 0; i < m.n; ++i)
-      for (int c = 0; c < 2; ++c) {
-        // |p - q| - lambda q with q = m + a - b: a costs 1 - lambda, b 1 + lambda, both rounded
-        // to double first so that every scalar type has the same LP (cluster_cuts.h).
-        const double l = c == 0 ? m.lambda.x : m.lambda.y;
-        lp.col_cost[col_a(i, c)] = T(1.0 - l);
-        lp.col_cost[col_b(i, c)] = T(1.0 + l);
-        lp.offset -= T(l) * T(c == 0 ? m.anchor[i].x : m.anchor[i].y);
-      }
-  bool column_bounds = false;
-  for (int i = 0; i < m.n; ++i) {
-    const double pc[2] = {m.start[i].x, m.start[i].y};
-    const double mc[2] = {m.anchor[i].x, m.anchor[i].y};
-    for (int c = 0; c < 2; ++c) {
-      const T l = lo[2 * i + c], u = hi[2 * i + c], mm = T(mc[c]);
-      const T dev = T(pc[c]) - mm;
-      lp.offset += dev < 0 ? T(-dev) : T(dev);
-      if (l > u) {
-        lp.empty = true;
-        lp.col_lo[col_a(i, c)] = lp.col_hi[col_a(i, c)] = T(0);
-        lp.col_lo[col_b(i, c)] = lp.col_hi[col_b(i, c)] = T(0);
-      } else if (mm < l) {
-        lp.col_lo[col_a(i, c)] = l - mm;
-        lp.col_hi[col_a(i, c)] = u - mm;
-        lp.col_lo[col_b(i, c)] = lp.col_hi[col_b(i, c)] = T(0);
-      } else if (mm > u) {
-        lp.col_lo[col_a(i, c)] = lp.col_hi[col_a(i, c)] = T(0);
-        lp.col_lo[col_b(i, c)] = mm - u;
-        lp.col_hi[col_b(i, c)] = mm - l;
-      } else {
-        lp.col_lo[col_a(i, c)] = T(0);
-        lp.col_hi[col_a(i, c)] = u - mm;
-        lp.col_lo[col_b(i, c)] = T(0);
-        lp.col_hi[col_b(i, c)] = mm - l;
-      }
-    }
-  }
-  for (const Decision& d : decisions) {
-    if (d.kind != Decision::kColumnBound) continue;
-    column_bounds = true;
-    if (d.j == 0)
-      lp.col_hi[d.i] = std::min<T>(lp.col_hi[d.i], T(d.v));
-    else
-      lp.col_lo[d.i] = std::max<T>(lp.col_lo[d.i], T(d.v));
-  }
-  if (column_bounds)
-    for (int c = 0; c < lp.cols; ++c)
-      if (lp.col_lo[c] > lp.col_hi[c]) {
-        lp.empty = true;
-        lp.col_lo[c] = lp.col_hi[c];
-      }
+  add_costs_and_offset(m, &lp);
+  for (int i = 0; i < m.n; ++i)
+    for (int c = 0; c < 2; ++c) set_robot_columns(m, i, c, lo[2 * i + c], hi[2 * i + c], &lp);
+  apply_column_bounds(decisions, &lp);
 }
 
 // Centroid rows (when the model has them) and order rows (symmetry.h).

@@ -74,10 +74,9 @@ LpStatus solve_node_lp(const LpData<double>& data, const Basis* parent, int pare
                             iterations, factor, final_factor);
 }
 
-LpStatus solve_node_problem(const LpProblem& p, double offset, const Basis* parent,
-                            int parent_rows, const LpSettings& lps, LpResult* out, int* rows,
-                            long* iterations, const BasisFactor* factor,
-                            BasisFactor* final_factor) {
+LpStatus solve_node_problem(const LpProblem& p, double offset, const Basis* parent, int parent_rows,
+                            const LpSettings& lps, LpResult* out, int* rows, long* iterations,
+                            const BasisFactor* factor, BasisFactor* final_factor) {
   *rows = p.num_rows();
   Basis warm;
   if (parent) warm = extend_basis(*parent, p.num_cols(), parent_rows, *rows);
@@ -92,8 +91,8 @@ LpStatus solve_node_problem(const LpProblem& p, double offset, const Basis* pare
 }
 
 LpStatus solve_child_lp(const ChildProblems& problems, const std::vector<Decision>& decisions,
-                        const Basis* parent, int parent_rows, const LpSettings& lps,
-                        LpResult* out, int* rows, long* iterations, const BasisFactor* factor,
+                        const Basis* parent, int parent_rows, const LpSettings& lps, LpResult* out,
+                        int* rows, long* iterations, const BasisFactor* factor,
                         BasisFactor* final_factor) {
   LpProblem p;
   double offset = 0;

@@ -57,17 +57,17 @@ LpStatus solve_node_lp(const LpData<double>& data, const Basis* parent, int pare
 
 // The same on a problem (ChildProblems::child) with objective constant offset: *rows is its
 // row count.
-LpStatus solve_node_problem(const LpProblem& p, double offset, const Basis* parent,
-                            int parent_rows, const LpSettings& lps, LpResult* out, int* rows,
-                            long* iterations, const BasisFactor* factor = nullptr,
+LpStatus solve_node_problem(const LpProblem& p, double offset, const Basis* parent, int parent_rows,
+                            const LpSettings& lps, LpResult* out, int* rows, long* iterations,
+                            const BasisFactor* factor = nullptr,
                             BasisFactor* final_factor = nullptr);
 
 // A child's LP from the node's problems: solve_node_problem on problems.child(decisions), or
 // kInfeasible for an empty box (as solve_node_lp).
 LpStatus solve_child_lp(const ChildProblems& problems, const std::vector<Decision>& decisions,
-                        const Basis* parent, int parent_rows, const LpSettings& lps,
-                        LpResult* out, int* rows, long* iterations,
-                        const BasisFactor* factor = nullptr, BasisFactor* final_factor = nullptr);
+                        const Basis* parent, int parent_rows, const LpSettings& lps, LpResult* out,
+                        int* rows, long* iterations, const BasisFactor* factor = nullptr,
+                        BasisFactor* final_factor = nullptr);
 
 // The factored basis of the node LP of decisions dec (false: singular or an empty box), to
 // solve its children from; the second form on the LP already built.

@@ -229,6 +229,64 @@ TEST(Interval, KeptRowsGiveTheSameBounds) {
   EXPECT_GT(rays, 0);
 }
 
+bool same_interval(const Interval& a, const Interval& b) {
+  return a.lo() == b.lo() && a.hi() == b.hi();
+}
+
+// The columns an IntervalRowsCache keeps (costs, offset and the columns of robots without a
+// region decision) and builds (the others, then the column bounds) are add_columns<Interval>
+// of the node's decisions, to the bit: at the nodes of random dives on stars with cavities
+// (outer-piece and hole-edge decisions) and scenes, with column-bound decisions added now and
+// then (one empties its column), alternating a cluster model's lambda and the starts of
+// another scene of the same size, so that each call follows the model it is given.
+TEST(Interval, KeptColumnsAreTheColumnsBuiltWhole) {
+  std::mt19937_64 rng(5);
+  int nodes = 0, touched = 0, empty = 0;
+  IntervalRowsCache cache;
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    for (const Instance& inst :
+         {benchmark_instance(InstanceShape::kStar, 10, seed),
+          scene_instance(generate_scene(static_cast<Env>(1 + seed % 5), 10, seed))}) {
+      const Model base = make_model(inst);
+      Model lambda = base;
+      lambda.lambda = {0.25, -0.5};
+      Model moved = base;
+      for (Vec2& p : moved.start) p.x += 0.125;
+      for (const Node& n : random_dives(base, seed, 4)) {
+        std::vector<Decision> dec = n.dec;
+        if (rng() % 3 == 0)
+          dec.push_back({Decision::kColumnBound, static_cast<int>(rng() % (4 * base.n)),
+                         static_cast<int>(rng() % 2), 0, 0.05 * static_cast<double>(rng() % 8)});
+        if (rng() % 11 == 0) dec.push_back({Decision::kColumnBound, 3, 1, 0, 1e3});
+        const Model* const models[] = {&base, &lambda, &moved, &base};
+        for (const Model* m : models) {
+          LpData<Interval> whole;
+          whole.cols = 4 * m->n;
+          add_columns(*m, dec, Interval(0), &whole);
+          LpData<Interval> kept;
+          ASSERT_TRUE(cache.node_columns(*m, dec, &kept));
+          ASSERT_EQ(kept.cols, whole.cols);
+          ASSERT_EQ(kept.col_lo.size(), whole.col_lo.size());
+          for (size_t c = 0; c < whole.col_lo.size(); ++c) {
+            EXPECT_TRUE(same_interval(kept.col_lo[c], whole.col_lo[c])) << "column " << c;
+            EXPECT_TRUE(same_interval(kept.col_hi[c], whole.col_hi[c])) << "column " << c;
+            EXPECT_TRUE(same_interval(kept.col_cost[c], whole.col_cost[c])) << "column " << c;
+          }
+          EXPECT_TRUE(same_interval(kept.offset, whole.offset));
+          EXPECT_EQ(kept.empty, whole.empty);
+          ++nodes;
+          empty += whole.empty;
+        }
+        for (const Decision& d : dec)
+          touched += d.kind == Decision::kRegion || d.kind == Decision::kOuter;
+      }
+    }
+  }
+  EXPECT_GT(nodes, 200);
+  EXPECT_GT(touched, 50);
+  EXPECT_GT(empty, 0);
+}
+
 // A cache handed another model (other anchors) drops the decision rows it kept: alternating
 // two instances of one shape and size, whose decisions have the same indices, every bound is
 // the one built whole.
@@ -245,10 +303,6 @@ TEST(Interval, KeptRowsFollowAnotherModel) {
       ++compared;
     }
   EXPECT_GT(compared, 20);
-}
-
-bool same_interval(const Interval& a, const Interval& b) {
-  return a.lo() == b.lo() && a.hi() == b.hi();
 }
 
 // The interval rows a search keeps for its closed leaves follow every change of the model's
