@@ -11,7 +11,10 @@ namespace formbench::milp::detail {
 
 std::vector<double> reduced_costs(const Model& m, const std::vector<Decision>& dec,
                                   const Eigen::VectorXd& dual) {
-  const LpData<double> lp = build_lp<double>(m, dec);
+  return reduced_costs(build_lp<double>(m, dec), dual);
+}
+
+std::vector<double> reduced_costs(const LpData<double>& lp, const Eigen::VectorXd& dual) {
   std::vector<double> d = lp.col_cost;
   for (size_t r = 0; r < lp.rows.size() && static_cast<Eigen::Index>(r) < dual.size(); ++r)
     for (const auto& [c, v] : lp.rows[r]) d[c] -= dual[static_cast<Eigen::Index>(r)] * v;

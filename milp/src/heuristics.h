@@ -68,5 +68,7 @@ int widest_facet(const Model& m, Vec2 a, Vec2 b, double min_apart);
 // Reduced costs d = c - A^T y of the node LP of decisions (cost 1 on every column).
 std::vector<double> reduced_costs(const Model& m, const std::vector<Decision>& dec,
                                   const Eigen::VectorXd& dual);
+// The same on the node LP already built (build_lp).
+std::vector<double> reduced_costs(const LpData<double>& lp, const Eigen::VectorXd& dual);
 
 }  // namespace formbench::milp::detail

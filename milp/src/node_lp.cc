@@ -105,17 +105,27 @@ LpStatus solve_child_lp(const ChildProblems& problems, const std::vector<Decisio
 }
 
 ChildProblems::ChildProblems(const Model& m, const LpData<double>& base, size_t base_decisions)
-    : m_(m), base_(to_problem(base)), base_empty_(base.empty), base_decisions_(base_decisions) {}
+    : m_(m),
+      base_(to_problem(base)),
+      base_empty_(base.empty),
+      base_offset_(base.offset),
+      base_decisions_(base_decisions) {}
 
 bool ChildProblems::child(const std::vector<Decision>& decisions, LpProblem* out,
                           double* offset) const {
-  // The columns again (their bounds depend on every decision), the child's own rows alone.
+  // The child's own rows alone; the columns again when an added decision bounds them (region,
+  // outer-piece and column-bound decisions: add_columns reads no others), else the node's.
   LpData<double> lp;
   lp.cols = 4 * m_.n;
-  add_columns(m_, decisions, 0.0, &lp);
   const std::vector<Decision> added(decisions.begin() + static_cast<long>(base_decisions_),
                                     decisions.end());
+  const bool own_columns = std::any_of(added.begin(), added.end(), [](const Decision& d) {
+    return d.kind == Decision::kRegion || d.kind == Decision::kOuter ||
+           d.kind == Decision::kColumnBound;
+  });
+  if (own_columns) add_columns(m_, decisions, 0.0, &lp);
   add_decision_rows(m_, added, 0.0, &lp);
+  if (!own_columns) lp.empty = base_empty_;
   const SparseColumns& a = base_.sparse;
   const int extra = static_cast<int>(lp.rows.size());
   SparseColumns& o = out->sparse;
@@ -143,9 +153,15 @@ bool ChildProblems::child(const std::vector<Decision>& decisions, LpProblem* out
       o.index[fill[c]] = a.rows + r;
       o.value[fill[c]++] = v;
     }
-  out->cost = Eigen::Map<const Eigen::VectorXd>(lp.col_cost.data(), lp.cols);
-  out->col_lower = Eigen::Map<const Eigen::VectorXd>(lp.col_lo.data(), lp.cols);
-  out->col_upper = Eigen::Map<const Eigen::VectorXd>(lp.col_hi.data(), lp.cols);
+  if (own_columns) {
+    out->cost = Eigen::Map<const Eigen::VectorXd>(lp.col_cost.data(), lp.cols);
+    out->col_lower = Eigen::Map<const Eigen::VectorXd>(lp.col_lo.data(), lp.cols);
+    out->col_upper = Eigen::Map<const Eigen::VectorXd>(lp.col_hi.data(), lp.cols);
+  } else {
+    out->cost = base_.cost;
+    out->col_lower = base_.col_lower;
+    out->col_upper = base_.col_upper;
+  }
   out->row_lower.resize(o.rows);
   out->row_upper.resize(o.rows);
   out->row_lower.head(a.rows) = base_.row_lower;
@@ -154,7 +170,7 @@ bool ChildProblems::child(const std::vector<Decision>& decisions, LpProblem* out
     out->row_lower[a.rows + r] = lp.row_lo_inf[r] ? -HUGE_VAL : lp.row_lo[r];
     out->row_upper[a.rows + r] = lp.row_hi_inf[r] ? HUGE_VAL : lp.row_hi[r];
   }
-  *offset = lp.offset;
+  *offset = own_columns ? lp.offset : base_offset_;
   return true;
 }
 

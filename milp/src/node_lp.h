@@ -33,6 +33,7 @@ class ChildProblems {
   const Model& m_;
   LpProblem base_;
   bool base_empty_;
+  double base_offset_;
   size_t base_decisions_;
 };
 

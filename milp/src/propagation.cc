@@ -38,7 +38,7 @@ std::vector<Decision> reduced_cost_tightening(SearchState& st, const std::vector
   const double gap = u - node.bound;
   if (!(gap > 0)) return out;
   if (lp.empty || static_cast<Eigen::Index>(lp.rows.size()) != node.dual.size()) return out;
-  const std::vector<double> d = reduced_costs(st.model, dec, node.dual);
+  const std::vector<double> d = reduced_costs(lp, node.dual);
   for (int c = 0; c < lp.cols; ++c) {
     if (node.basis[c] == VarStatus::kBasic) continue;
     const double lo = lp.col_lo[c], hi = lp.col_hi[c], width = hi - lo;
