@@ -285,6 +285,29 @@ IntervalBound interval_bound(const Model& m, const std::vector<Decision>& decisi
   return out;
 }
 
+namespace {
+
+// Runs build with the interval flag cleared and restores it after: whether build decided every
+// comparison.
+template <class Build>
+bool decided(const Build& build) {
+  bool& undecided = IntervalFlag::undecided();
+  const bool before = undecided;
+  undecided = false;
+  build();
+  const bool ok = !undecided;
+  undecided = before;
+  return ok;
+}
+
+bool same_point(Vec2 p, Vec2 q) { return p.x == q.x && p.y == q.y; }
+
+bool same_points(const std::vector<Vec2>& a, const std::vector<Vec2>& b) {
+  return std::equal(a.begin(), a.end(), b.begin(), b.end(), same_point);
+}
+
+}  // namespace
+
 const LpData<Interval>* IntervalRowsCache::rows(const Model& m) {
   check_model(m);
   auto same_order = [](const OrderRow& a, const OrderRow& b) {
@@ -300,12 +323,7 @@ const LpData<Interval>* IntervalRowsCache::rows(const Model& m) {
                     std::equal(cluster_cuts_.begin(), cluster_cuts_.end(), m.cluster_cuts.begin(),
                                m.cluster_cuts.end(), same_cut);
   if (!same) {
-    bool& undecided = IntervalFlag::undecided();
-    const bool before = undecided;
-    undecided = false;
-    rows_ = node_independent_rows<Interval>(m);
-    decided_ = !undecided;
-    undecided = before;
+    decided_ = decided([&] { rows_ = node_independent_rows<Interval>(m); });
     built_ = true;
     centroid_rows_ = m.centroid_rows;
     order_rows_ = m.order_rows;
@@ -322,12 +340,8 @@ size_t IntervalRowsCache::KeyHash::operator()(const Key& key) const {
 }
 
 void IntervalRowsCache::check_model(const Model& m) {
-  auto same = [](const std::vector<Vec2>& a, const std::vector<Vec2>& b) {
-    return std::equal(a.begin(), a.end(), b.begin(), b.end(),
-                      [](Vec2 p, Vec2 q) { return p.x == q.x && p.y == q.y; });
-  };
   const size_t pieces[3] = {m.regions.size(), m.outer_pieces.size(), m.hole_pieces.size()};
-  if (same(anchor_, m.anchor) && same(facets_, m.facets) && spacing_ == m.spacing &&
+  if (same_points(anchor_, m.anchor) && same_points(facets_, m.facets) && spacing_ == m.spacing &&
       com_.x == m.com.x && com_.y == m.com.y && std::equal(pieces, pieces + 3, pieces_))
     return;
   decision_rows_.clear();
@@ -341,22 +355,13 @@ void IntervalRowsCache::check_model(const Model& m) {
 
 bool IntervalRowsCache::node_columns(const Model& m, const std::vector<Decision>& decisions,
                                      LpData<Interval>* own) {
-  auto same = [](const std::vector<Vec2>& a, const std::vector<Vec2>& b) {
-    return std::equal(a.begin(), a.end(), b.begin(), b.end(),
-                      [](Vec2 p, Vec2 q) { return p.x == q.x && p.y == q.y; });
-  };
-  auto same_point = [](Vec2 p, Vec2 q) { return p.x == q.x && p.y == q.y; };
-  if (!columns_built_ || !same(columns_start_, m.start) || !same(columns_anchor_, m.anchor) ||
-      !same_point(columns_bbox_.min, m.bbox.min) || !same_point(columns_bbox_.max, m.bbox.max) ||
-      !same_point(columns_lambda_, m.lambda)) {
-    bool& undecided = IntervalFlag::undecided();
-    const bool before = undecided;
-    undecided = false;
+  if (!columns_built_ || !same_points(columns_start_, m.start) ||
+      !same_points(columns_anchor_, m.anchor) || !same_point(columns_bbox_.min, m.bbox.min) ||
+      !same_point(columns_bbox_.max, m.bbox.max) || !same_point(columns_lambda_, m.lambda)) {
     columns_ = LpData<Interval>{};
     columns_.cols = 4 * m.n;
-    add_columns(m, std::vector<Decision>{}, Interval(0), &columns_);
-    columns_decided_ = !undecided;
-    undecided = before;
+    columns_decided_ =
+        decided([&] { add_columns(m, std::vector<Decision>{}, Interval(0), &columns_); });
     columns_built_ = true;
     columns_start_ = m.start;
     columns_anchor_ = m.anchor;
@@ -388,18 +393,14 @@ bool IntervalRowsCache::node_rows(const Model& m, const std::vector<Decision>& d
   const LpData<Interval>* fixed = rows(m);
   if (!fixed) return false;
   blocks->push_back(fixed);
-  bool& undecided = IntervalFlag::undecided();
   for (const Decision& d : decisions) {
     if (d.kind == Decision::kColumnBound) continue;
     auto [it, added] = decision_rows_.try_emplace(Key{d.kind, d.i, d.j, d.k});
     Block& b = it->second;
     if (added) {
-      const bool before = undecided;
-      undecided = false;
       b.rows.cols = 4 * m.n;
-      add_decision_rows(m, std::vector<Decision>{d}, Interval(0), &b.rows);
-      b.decided = !undecided;
-      undecided = before;
+      b.decided =
+          decided([&] { add_decision_rows(m, std::vector<Decision>{d}, Interval(0), &b.rows); });
     }
     if (!b.decided) return false;
     blocks->push_back(&b.rows);
