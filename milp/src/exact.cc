@@ -346,6 +346,7 @@ void IntervalRowsCache::check_model(const Model& m) {
     return;
   decision_rows_.clear();
   built_ = false;
+  columns_built_ = false;
   anchor_ = m.anchor;
   com_ = m.com;
   facets_ = m.facets;
@@ -355,16 +356,16 @@ void IntervalRowsCache::check_model(const Model& m) {
 
 bool IntervalRowsCache::node_columns(const Model& m, const std::vector<Decision>& decisions,
                                      LpData<Interval>* own) {
+  check_model(m);  // a change of the anchors drops the kept columns too
   if (!columns_built_ || !same_points(columns_start_, m.start) ||
-      !same_points(columns_anchor_, m.anchor) || !same_point(columns_bbox_.min, m.bbox.min) ||
-      !same_point(columns_bbox_.max, m.bbox.max) || !same_point(columns_lambda_, m.lambda)) {
+      !same_point(columns_bbox_.min, m.bbox.min) || !same_point(columns_bbox_.max, m.bbox.max) ||
+      !same_point(columns_lambda_, m.lambda)) {
     columns_ = LpData<Interval>{};
     columns_.cols = 4 * m.n;
     columns_decided_ =
         decided([&] { add_columns(m, std::vector<Decision>{}, Interval(0), &columns_); });
     columns_built_ = true;
     columns_start_ = m.start;
-    columns_anchor_ = m.anchor;
     columns_bbox_ = m.bbox;
     columns_lambda_ = m.lambda;
   }

@@ -46,7 +46,8 @@ class IntervalRowsCache {
                  std::vector<const LpData<Interval>*>* blocks);
   // The node LP's columns, add_columns<Interval> at margin 0, into *own: the costs, the offset
   // and the columns of robots without a region decision kept (they depend on the start
-  // points, anchors, bounding box and lambda only: compared on every call), the others built.
+  // points, anchors, bounding box and lambda only: compared on every call, the anchors by
+  // check_model), the others built.
   // False when the kept ones could not be decided (then build them whole).
   bool node_columns(const Model& m, const std::vector<Decision>& decisions, LpData<Interval>* own);
 
@@ -74,7 +75,7 @@ class IntervalRowsCache {
   // node_columns' kept columns and what they depend on.
   bool columns_built_ = false, columns_decided_ = false;
   LpData<Interval> columns_;
-  std::vector<Vec2> columns_start_, columns_anchor_;
+  std::vector<Vec2> columns_start_;  // the anchors are check_model's
   Box columns_bbox_{};
   Vec2 columns_lambda_{0, 0};
   std::vector<char> touched_;

@@ -235,23 +235,35 @@ void add_costs_and_offset(const Model& m, LpData<T>* out) {
   }
 }
 
-// Robot i's X interval in coordinate c (0 x, 1 y): F's bounding box, then the boxes of the
-// region decisions on robot i among decisions, in order (shrunk by margin).
+// A robot's X interval (lo[0], hi[0]) and Y interval (lo[1], hi[1]) before any decision: F's
+// bounding box.
 template <class T>
-void robot_interval(const Model& m, const std::vector<Decision>& decisions, int i, T margin,
-                    T lo[2], T hi[2]) {
+void box_interval(const Model& m, T* lo, T* hi) {
   lo[0] = T(m.bbox.min.x);
   hi[0] = T(m.bbox.max.x);
   lo[1] = T(m.bbox.min.y);
   hi[1] = T(m.bbox.max.y);
-  for (const Decision& d : decisions) {
-    if (d.i != i || (d.kind != Decision::kRegion && d.kind != Decision::kOuter)) continue;
-    const Box& b = d.kind == Decision::kRegion ? m.regions[d.k].box : m.outer_pieces[d.k].box;
-    lo[0] = std::max<T>(lo[0], T(b.min.x) + margin);
-    hi[0] = std::min<T>(hi[0], T(b.max.x) - margin);
-    lo[1] = std::max<T>(lo[1], T(b.min.y) + margin);
-    hi[1] = std::min<T>(hi[1], T(b.max.y) - margin);
-  }
+}
+
+// The interval narrowed to the box of region decision d (kRegion or kOuter), shrunk by margin.
+template <class T>
+void narrow_to_decision(const Model& m, const Decision& d, T margin, T* lo, T* hi) {
+  const Box& b = d.kind == Decision::kRegion ? m.regions[d.k].box : m.outer_pieces[d.k].box;
+  lo[0] = std::max<T>(lo[0], T(b.min.x) + margin);
+  hi[0] = std::min<T>(hi[0], T(b.max.x) - margin);
+  lo[1] = std::max<T>(lo[1], T(b.min.y) + margin);
+  hi[1] = std::min<T>(hi[1], T(b.max.y) - margin);
+}
+
+// Robot i's X and Y intervals: F's bounding box, then the boxes of the region decisions on
+// robot i among decisions, in order (shrunk by margin).
+template <class T>
+void robot_interval(const Model& m, const std::vector<Decision>& decisions, int i, T margin,
+                    T lo[2], T hi[2]) {
+  box_interval(m, lo, hi);
+  for (const Decision& d : decisions)
+    if (d.i == i && (d.kind == Decision::kRegion || d.kind == Decision::kOuter))
+      narrow_to_decision(m, d, margin, lo, hi);
 }
 
 // Robot i's columns a and b in coordinate c for X in [l, u] (X = anchor + a - b); an empty
@@ -306,22 +318,12 @@ void apply_column_bounds(const std::vector<Decision>& decisions, LpData<T>* out)
 template <class T>
 void add_columns(const Model& m, const std::vector<Decision>& decisions, T margin, LpData<T>* out) {
   LpData<T>& lp = *out;
-  // X intervals per robot and coordinate.
+  // X and Y intervals per robot (robot_interval's, in one pass over the decisions).
   std::vector<T> lo(2 * m.n), hi(2 * m.n);
-  for (int i = 0; i < m.n; ++i) {
-    lo[2 * i] = T(m.bbox.min.x);
-    hi[2 * i] = T(m.bbox.max.x);
-    lo[2 * i + 1] = T(m.bbox.min.y);
-    hi[2 * i + 1] = T(m.bbox.max.y);
-  }
-  for (const Decision& d : decisions) {
-    if (d.kind != Decision::kRegion && d.kind != Decision::kOuter) continue;
-    const Box& b = d.kind == Decision::kRegion ? m.regions[d.k].box : m.outer_pieces[d.k].box;
-    lo[2 * d.i] = std::max<T>(lo[2 * d.i], T(b.min.x) + margin);
-    hi[2 * d.i] = std::min<T>(hi[2 * d.i], T(b.max.x) - margin);
-    lo[2 * d.i + 1] = std::max<T>(lo[2 * d.i + 1], T(b.min.y) + margin);
-    hi[2 * d.i + 1] = std::min<T>(hi[2 * d.i + 1], T(b.max.y) - margin);
-  }
+  for (int i = 0; i < m.n; ++i) box_interval(m, &lo[2 * i], &hi[2 * i]);
+  for (const Decision& d : decisions)
+    if (d.kind == Decision::kRegion || d.kind == Decision::kOuter)
+      narrow_to_decision(m, d, margin, &lo[2 * d.i], &hi[2 * d.i]);
   lp.col_lo.resize(lp.cols);
   lp.col_hi.resize(lp.cols);
   add_costs_and_offset(m, &lp);

@@ -17,7 +17,7 @@ LpProblem to_problem(const LpData<double>& d);
 // build_lp, made once): a child's problem is the node's columns with the child's bounds, the
 // node's rows and the rows of the child's own decisions, the same problem as to_problem of
 // build_lp(m, child's decisions), to the bit. A node's children were built as LpData (the
-// node's rows copied) and converted per child: 8 % of a scene N = 20 run.
+// node's rows copied) and converted per child: 9 % of a scene N = 20 run (perf, before).
 class ChildProblems {
  public:
   // base: build_lp(m, decisions), whose count base_decisions the children's decisions start with.
