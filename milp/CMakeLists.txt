@@ -11,6 +11,7 @@ add_library(formbench_milp
   src/cluster_cuts.cc
   src/symmetry.cc
   src/node_lp.cc
+  src/parallel.cc
   src/branching.cc
   src/certification.cc
   src/debug_solution.cc
@@ -32,4 +33,4 @@ target_include_directories(formbench_milp PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_compile_features(formbench_milp PUBLIC cxx_std_17)
 target_link_libraries(formbench_milp PUBLIC formbench::lib Eigen3::Eigen
-  PRIVATE PkgConfig::GMPXX PkgConfig::IPOPT formbench_warnings)
+  PRIVATE PkgConfig::GMPXX PkgConfig::IPOPT Threads::Threads formbench_warnings)

@@ -264,9 +264,10 @@ std::vector<Branching> candidates(const Model& m, const std::vector<Decision>& d
 
 }  // namespace
 
-std::vector<ChildLp> solve_children(SearchState& st, const std::vector<Decision>& base,
+std::vector<ChildLp> solve_children(const SearchState& st, const std::vector<Decision>& base,
                                     const ChildProblems& problems, const OpenNode& node,
-                                    const Branching& b, const BasisFactor* factor, bool* stopped) {
+                                    const Branching& b, long* iterations, const BasisFactor* factor,
+                                    bool* stopped) {
   std::vector<ChildLp> out;
   for (const Decision& c : children_of(st.model, b)) {
     if (stopped && st.out_of_time()) {
@@ -278,7 +279,7 @@ std::vector<ChildLp> solve_children(SearchState& st, const std::vector<Decision>
     std::vector<Decision> cdec = base;
     cdec.push_back(c);
     ch.status = solve_child_lp(problems, cdec, &node.basis, node.rows, st.s.lp, &ch.lp, &ch.rows,
-                               &st.lp_iterations, factor, &ch.factor);
+                               iterations, factor, &ch.factor);
     out.push_back(std::move(ch));
   }
   return out;
@@ -327,21 +328,20 @@ std::uint64_t pseudocost_key(const Branching& b) {
          static_cast<std::uint64_t>(b.kind);
 }
 
-// Records the children's bound rises over node of candidate b (violation b.amount).
-void record(SearchState& st, const OpenNode& node, const Branching& b,
-            const std::vector<ChildLp>& children) {
+// The children's bound rises over node of candidate b (violation b.amount), for its pseudocost.
+void observe(const OpenNode& node, const Branching& b, const std::vector<ChildLp>& children,
+             BranchChoice* choice) {
   if (b.amount <= 0) return;
-  Pseudocost& pc = st.pseudocosts[pseudocost_key(b)];
-  if (pc.child.size() != children.size()) pc = {0, std::vector<Pseudocost::Child>(children.size())};
-  for (size_t c = 0; c < children.size(); ++c) {
-    if (children[c].status == LpStatus::kInfeasible) {
-      ++pc.child[c].infeasible;
-    } else if (children[c].status == LpStatus::kOptimal) {
-      pc.child[c].rise_sum += std::max(children[c].lp.objective - node.bound, 0.0) / b.amount;
-      ++pc.child[c].feasible;
-    }
+  PseudocostObservation o{pseudocost_key(b), {}};
+  for (const ChildLp& c : children) {
+    if (c.status == LpStatus::kInfeasible)
+      o.children.push_back({true, 0.0});
+    else if (c.status == LpStatus::kOptimal)
+      o.children.push_back({false, std::max(c.lp.objective - node.bound, 0.0) / b.amount});
+    else
+      o.children.push_back({false, std::nan("")});  // neither: not counted
   }
-  ++pc.observations;
+  choice->observations.push_back(std::move(o));
 }
 
 // estimated_subtrees from b's pseudocost (its mean rises times b.amount); false when b has fewer
@@ -366,7 +366,25 @@ bool estimated_from_pseudocost(const SearchState& st, const OpenNode& node, cons
 
 }  // namespace
 
-BranchChoice choose_branching(SearchState& st, const std::vector<Decision>& base,
+void record_observations(SearchState& st, const BranchChoice& choice) {
+  for (const PseudocostObservation& o : choice.observations) {
+    Pseudocost& pc = st.pseudocosts[o.key];
+    if (pc.child.size() != o.children.size())
+      pc = {0, std::vector<Pseudocost::Child>(o.children.size())};
+    for (size_t c = 0; c < o.children.size(); ++c) {
+      const auto [infeasible, rise] = o.children[c];
+      if (infeasible) {
+        ++pc.child[c].infeasible;
+      } else if (!std::isnan(rise)) {
+        pc.child[c].rise_sum += rise;
+        ++pc.child[c].feasible;
+      }
+    }
+    ++pc.observations;
+  }
+}
+
+BranchChoice choose_branching(const SearchState& st, const std::vector<Decision>& base,
                               const LpData<double>& base_lp, const OpenNode& node,
                               const std::vector<Vec2>& q, const Branching& first) {
   BranchChoice best;
@@ -385,7 +403,8 @@ BranchChoice choose_branching(SearchState& st, const std::vector<Decision>& base
     factor = &f;
   const size_t limit = static_cast<size_t>(st.s.strong_branching_candidates);
   if (limit <= 1) {
-    best.children = solve_children(st, base, problems, node, first, factor, &best.stopped);
+    best.children =
+        solve_children(st, base, problems, node, first, &best.lp_iterations, factor, &best.stopped);
     return best;
   }
   const int reliable = static_cast<int>(st.s.branching_reliability);
@@ -399,9 +418,10 @@ BranchChoice choose_branching(SearchState& st, const std::vector<Decision>& base
         best.children.clear();  // solved below
       }
     } else {
-      std::vector<ChildLp> ch = solve_children(st, base, problems, node, b, factor, &best.stopped);
+      std::vector<ChildLp> ch =
+          solve_children(st, base, problems, node, b, &best.lp_iterations, factor, &best.stopped);
       if (best.stopped) return best;
-      if (reliable > 0) record(st, node, b, ch);
+      if (reliable > 0) observe(node, b, ch, &best);
       cost = estimated_subtrees(st, node, ch);
       if (cost < best_cost) {
         best_cost = cost;
@@ -412,9 +432,10 @@ BranchChoice choose_branching(SearchState& st, const std::vector<Decision>& base
     if (cost == 0) break;  // every child closes
   }
   if (best.children.empty()) {
-    best.children = solve_children(st, base, problems, node, best.b, factor, &best.stopped);
+    best.children = solve_children(st, base, problems, node, best.b, &best.lp_iterations, factor,
+                                   &best.stopped);
     if (best.stopped) return best;
-    if (reliable > 0) record(st, node, best.b, best.children);
+    if (reliable > 0) observe(node, best.b, best.children, &best);
   }
   return best;
 }

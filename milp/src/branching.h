@@ -4,6 +4,8 @@
 // the spacing splits over the K facets. Spacing pairs are chosen by strong branching.
 #pragma once
 
+#include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "formbench/milp/dual_simplex.h"
@@ -63,11 +65,12 @@ struct ChildLp {
 // The children of branching b at the open node (decisions base: the node's path plus its
 // bound tightenings), each LP solved (from the node's factored basis when factor is given).
 // Out of time before the last child: *stopped (when given) is set and the list is partial.
-// problems are made from build_lp(base): the children's problems extend its.
-std::vector<ChildLp> solve_children(SearchState& st, const std::vector<Decision>& base,
+// problems are made from build_lp(base): the children's problems extend its. Their dual simplex
+// iterations are added to *iterations.
+std::vector<ChildLp> solve_children(const SearchState& st, const std::vector<Decision>& base,
                                     const ChildProblems& problems, const OpenNode& node,
-                                    const Branching& b, const BasisFactor* factor = nullptr,
-                                    bool* stopped = nullptr);
+                                    const Branching& b, long* iterations,
+                                    const BasisFactor* factor = nullptr, bool* stopped = nullptr);
 
 // How many subtrees a branching is expected to leave, from its children's bounds: a child
 // that closes (infeasible, or bound at the incumbent) counts 0, an open child gap / delta with
@@ -84,18 +87,30 @@ double estimated_subtrees(const SearchState& st, const OpenNode& node,
 // candidate); otherwise first (find_violation's choice). With Settings::branching_reliability
 // R > 0 a candidate whose children were solved at R nodes is scored from its pseudocosts
 // (SearchState::pseudocosts: per child the mean bound rise per unit of violation, times its
-// violation now) without solving them; every solved candidate adds to its pseudocosts.
+// violation now) without solving them; every solved candidate adds to its pseudocosts
+// (observations, folded in by record_observations: choose_branching changes nothing in st, so
+// the nodes of a batch can choose at once, search.cc).
 // stopped: the time ran out while a candidate's children were solved (a region split of a
 // footprint with thousands of convex pieces has thousands); the node is not branched then.
 // base_lp is build_lp(base).
+struct PseudocostObservation {
+  std::uint64_t key;  // the candidate's
+  // Per child: its bound rise over the node per unit of the candidate's violation (feasible
+  // children), or infeasible.
+  std::vector<std::pair<bool, double>> children;  // (infeasible, rise)
+};
 struct BranchChoice {
   Branching b;
   std::vector<ChildLp> children;
   bool stopped = false;
+  long lp_iterations = 0;  // of every child LP solved
+  std::vector<PseudocostObservation> observations;
 };
-BranchChoice choose_branching(SearchState& st, const std::vector<Decision>& base,
+BranchChoice choose_branching(const SearchState& st, const std::vector<Decision>& base,
                               const LpData<double>& base_lp, const OpenNode& node,
                               const std::vector<Vec2>& q, const Branching& first);
+// Adds choice's observations to st.pseudocosts, in their order.
+void record_observations(SearchState& st, const BranchChoice& choice);
 
 // The children's decisions of branching b.
 std::vector<Decision> children_of(const Model& m, const Branching& b);

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <map>
 #include <queue>
+#include <set>
 #include <tuple>
 #include <utility>
 
@@ -213,10 +214,20 @@ double cluster_value(const Model& m, const std::vector<int>& robots, Vec2 lambda
 }
 
 // z_C(lambda) through a cache: the rounds meet the same clusters at the same duals again (the
-// duals rarely move), and the search is the cost.
+// duals rarely move), and the search is the cost. The searches a loop over clusters will ask
+// for can be run beforehand on the search's threads (prefetch): each is a function of its
+// cluster, lambda and budget alone (cluster_model holds no cut rows), so get() answers the
+// same either way.
 class ClusterBounds {
  public:
   using Entry = ClusterBoundCache::Entry;
+  // A search get() may be asked for: give_up_at and scale as get()'s.
+  struct Request {
+    std::vector<int> robots;
+    Vec2 lambda;
+    double give_up_at = -HUGE_VAL;
+    long scale = 1;
+  };
   ClusterBounds(SearchState& st, long node_limit, ClusterBoundCache* cache, ClusterCutStats* stats)
       : st_(st), node_limit_(node_limit), cache_(*cache), stats_(stats) {}
   // give_up_at: the search may stop at a placement of that value or less (then the entry is
@@ -224,23 +235,73 @@ class ClusterBounds {
   // scale: the search's budget in multiples of node_limit.
   Entry get(const std::vector<int>& robots, Vec2 lambda, double give_up_at = -HUGE_VAL,
             long scale = 1) {
-    const long limit = node_limit_ * scale;
-    auto [it, fresh] = cache_.entries.try_emplace({robots, lambda.x, lambda.y, limit});
+    const Request r{robots, lambda, give_up_at, scale};
+    auto [it, fresh] = cache_.entries.try_emplace(cache_key(r));
     if (!fresh) return it->second;
-    bool gave_up = false;
-    it->second.z = cluster_bound(
-        st_.model, robots, lambda, limit, st_.s.lp, [this] { return st_.out_of_time(); },
-        &stats_->lps, &it->second.best, give_up_at, &gave_up, &it->second.limited);
+    Search done;
+    const auto p = prefetched_.find(prefetch_key(r));
+    if (p != prefetched_.end()) {
+      done = std::move(p->second);
+      prefetched_.erase(p);
+    } else {
+      done = search(r);
+    }
+    it->second = done.entry;
+    stats_->lps += done.lps;
     Entry e = it->second;
-    if (gave_up) cache_.entries.erase(it);
+    if (done.gave_up) cache_.entries.erase(it);
     return e;
+  }
+  // The entry get(r) would return when it is known without a search (cached or prefetched).
+  const Entry* known(const Request& r) const {
+    const auto it = cache_.entries.find(cache_key(r));
+    if (it != cache_.entries.end()) return &it->second;
+    const auto p = prefetched_.find(prefetch_key(r));
+    return p != prefetched_.end() ? &p->second.entry : nullptr;
+  }
+  // Runs the requests that get() would search, on the search's threads, for get() to take.
+  void prefetch(const std::vector<Request>& requests) {
+    if (!st_.pool || st_.pool->threads() < 2) return;
+    std::vector<const Request*> todo;
+    std::set<PrefetchKey> seen;
+    for (const Request& r : requests)
+      if (!known(r) && seen.insert(prefetch_key(r)).second) todo.push_back(&r);
+    if (todo.size() < 2) return;  // get() searches it as soon
+    std::vector<Search> out(todo.size());
+    st_.pool->run(static_cast<int>(todo.size()), [&](int k) { out[k] = search(*todo[k]); });
+    for (size_t k = 0; k < todo.size(); ++k)
+      prefetched_.emplace(prefetch_key(*todo[k]), std::move(out[k]));
   }
 
  private:
+  using CacheKey = std::tuple<std::vector<int>, double, double, long>;
+  using PrefetchKey = std::tuple<std::vector<int>, double, double, long, double>;
+  struct Search {
+    Entry entry;
+    long lps = 0;
+    bool gave_up = false;
+  };
+  CacheKey cache_key(const Request& r) const {
+    return {r.robots, r.lambda.x, r.lambda.y, node_limit_ * r.scale};
+  }
+  PrefetchKey prefetch_key(const Request& r) const {
+    return {r.robots, r.lambda.x, r.lambda.y, node_limit_ * r.scale, r.give_up_at};
+  }
+  // The cluster's own search (reads st_ only: safe on any thread).
+  Search search(const Request& r) const {
+    Search s;
+    s.entry.z = cluster_bound(
+        st_.model, r.robots, r.lambda, node_limit_ * r.scale, st_.s.lp,
+        [this] { return st_.out_of_time(); }, &s.lps, &s.entry.best, r.give_up_at, &s.gave_up,
+        &s.entry.limited);
+    return s;
+  }
+
   SearchState& st_;
   long node_limit_;
   ClusterBoundCache& cache_;
   ClusterCutStats* stats_;
+  std::map<PrefetchKey, Search> prefetched_;
 };
 
 // Whether a row with right-hand side z cuts off a point whose left side is value.
@@ -270,6 +331,44 @@ bool violated_row(ClusterBounds& zc, const Model& m, const std::vector<int>& c, 
   if (cuts) return true;
   if (lambda.x == 0 && lambda.y == 0) return false;
   return std::get<0>(row_at(lambda * 0.5));
+}
+
+// The searches violated_row(zc, m, c, lambda, x, ..., give_up) asks for over the groups, run
+// beforehand on the search's threads (ClusterBounds::prefetch): at lambda, then at half of it
+// for the groups whose row at lambda is not violated; with retry_limited, the search at 10
+// times the budget for the groups of retry_limited[k] whose search at lambda stopped at its
+// budget and neither row is violated (add_formation_cluster_cuts' second search).
+void prefetch_rows(ClusterBounds& zc, const Model& m, const std::vector<std::vector<int>>& groups,
+                   Vec2 lambda, const Eigen::VectorXd& x, bool give_up,
+                   const std::vector<char>* retry_limited = nullptr) {
+  using Request = ClusterBounds::Request;
+  auto request = [&](const std::vector<int>& c, Vec2 lam, long scale = 1) {
+    return Request{c, lam, give_up ? cluster_value(m, c, lam, x) : -HUGE_VAL, scale};
+  };
+  std::vector<Request> at, half, retry;
+  for (const std::vector<int>& c : groups) at.push_back(request(c, lambda));
+  zc.prefetch(at);
+  const bool halve = !(lambda.x == 0 && lambda.y == 0);
+  std::vector<char> open(groups.size(), 0);  // neither row known to be violated
+  for (size_t k = 0; k < groups.size(); ++k) {
+    const ClusterBounds::Entry* e = zc.known(at[k]);
+    if (!e || row_violated(e->z, cluster_value(m, groups[k], lambda, x))) continue;
+    open[k] = 1;
+    if (halve) half.push_back(request(groups[k], lambda * 0.5));
+  }
+  zc.prefetch(half);
+  if (!retry_limited) return;
+  for (size_t k = 0, h = 0; k < groups.size(); ++k) {
+    if (!open[k]) continue;
+    const Request& hr = halve ? half[h++] : at[k];
+    const ClusterBounds::Entry* eh = zc.known(hr);
+    const ClusterBounds::Entry* e = zc.known(at[k]);
+    if (!(*retry_limited)[k] || !e->limited || !eh ||
+        (halve && row_violated(eh->z, cluster_value(m, groups[k], lambda * 0.5, x))))
+      continue;
+    retry.push_back(request(groups[k], lambda, 10));
+  }
+  zc.prefetch(retry);
 }
 
 // The contact groups of a formation q (see add_formation_cluster_cuts).
@@ -311,16 +410,26 @@ int add_formation_cluster_cuts(SearchState& st, const Eigen::VectorXd& x_formati
   if (node_limit <= 0 || !m.centroid_rows || m.n < 2) return 0;
   ClusterBounds zc(st, node_limit, cache, stats);
   int added = 0;
-  for (const std::vector<int>& c : contact_groups(m, targets_of(m, x_formation), max_size)) {
-    if (st.out_of_time()) break;
-    // z_C <= the formation's value at lambda (and at half of it): no row can be violated when
-    // that is no more than x's.
+  // The groups that may give a row: z_C <= the formation's value at lambda (and at half of
+  // it), so no row can be violated when that is no more than x's.
+  std::vector<std::vector<int>> groups;
+  std::vector<char> may_cuts;
+  for (std::vector<int>& c : contact_groups(m, targets_of(m, x_formation), max_size)) {
     const Vec2 half = lambda * 0.5;
     const double at_x = cluster_value(m, c, lambda, x);
     const double tol = 1e-7 * (1 + std::fabs(at_x));
     const bool may_cut = cluster_value(m, c, lambda, x_formation) > at_x + tol;
     if (!may_cut && cluster_value(m, c, half, x_formation) <= cluster_value(m, c, half, x) + tol)
       continue;
+    groups.push_back(std::move(c));
+    may_cuts.push_back(may_cut);
+  }
+  prefetch_rows(zc, m, groups, lambda, x, true, &may_cuts);
+  for (size_t g = 0; g < groups.size(); ++g) {
+    if (st.out_of_time()) break;
+    const std::vector<int>& c = groups[g];
+    const bool may_cut = may_cuts[g];
+    const double at_x = cluster_value(m, c, lambda, x);
     ClusterCut cut;
     std::vector<Vec2> best;
     bool limited = false;
@@ -359,7 +468,10 @@ LpStatus add_cluster_cuts(SearchState& st, LpResult* lp, int* rows, long node_li
     const Vec2 lambda{lp->row_dual[0], lp->row_dual[1]};  // the centroid rows come first
     const std::vector<Vec2> q = targets_of(m, lp->x);
     int added = 0;
-    for (const std::vector<int>& c : clusters(m, q, st.s.feasibility_tolerance, 8)) {
+    const std::vector<std::vector<int>> round_clusters =
+        clusters(m, q, st.s.feasibility_tolerance, 8);
+    prefetch_rows(zc, m, round_clusters, lambda, lp->x, false);
+    for (const std::vector<int>& c : round_clusters) {
       if (st.out_of_time()) break;
       ClusterCut cut;
       std::vector<Vec2> best;  // the guide: the placements at the duals

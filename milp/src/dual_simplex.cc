@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
+#include <mutex>
 #include <new>
 #include <vector>
 
@@ -33,21 +34,30 @@ struct Workspace {
 
 // Spare buffers for B^-1: a solve that hands its B^-1 to a BasisFactor (export_factor,
 // factor_only) takes one in exchange, and a BasisFactor's buffer comes back here when it is
-// destroyed, so that no solve allocates and fills an m x m matrix.
-std::vector<std::vector<double>>& spare_buffers() {
-  thread_local std::vector<std::vector<double>> spare;
+// destroyed, so that no solve allocates and fills an m x m matrix. One store for all threads:
+// a factor handed over by a worker thread's solve is usually destroyed by the search's thread
+// (parallel.h), and per-thread stores would leave the workers allocating every B^-1 anew.
+struct SpareBuffers {
+  std::mutex mutex;
+  std::vector<std::vector<double>> buffers;
+};
+SpareBuffers& spare_buffers() {
+  static SpareBuffers spare;
   return spare;
 }
 std::vector<double> take_spare_buffer() {
-  std::vector<std::vector<double>>& spare = spare_buffers();
-  if (spare.empty()) return {};
-  std::vector<double> b = std::move(spare.back());
-  spare.pop_back();
+  SpareBuffers& spare = spare_buffers();
+  std::lock_guard<std::mutex> lock(spare.mutex);
+  if (spare.buffers.empty()) return {};
+  std::vector<double> b = std::move(spare.buffers.back());
+  spare.buffers.pop_back();
   return b;
 }
 void give_spare_buffer(std::vector<double> b) {
-  std::vector<std::vector<double>>& spare = spare_buffers();
-  if (b.capacity() > 0 && spare.size() < 64) spare.push_back(std::move(b));
+  if (b.capacity() == 0) return;
+  SpareBuffers& spare = spare_buffers();
+  std::lock_guard<std::mutex> lock(spare.mutex);
+  if (spare.buffers.size() < 64) spare.buffers.push_back(std::move(b));
 }
 
 class PooledWorkspace {

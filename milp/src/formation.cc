@@ -67,6 +67,14 @@ const std::vector<OptionInfo>& settings_table() {
        0.0, 1.0, 1.0, &Settings::incumbent_cluster_cuts},
       {"feasibility-tolerance", "violation (metres) below which an LP point is accepted", 1e-12,
        1e-4, 1e-9, &Settings::feasibility_tolerance},
+      {"parallel-nodes",
+       "open nodes the tree search branches on at once, each slot with its own dive (1: one at "
+       "a time), an integer",
+       1.0, 64.0, 1.0, &Settings::parallel_nodes},
+      {"threads",
+       "threads that branch on a batch's nodes (the same answer and tree with any number; "
+       "--parallel-nodes sets the batch), an integer",
+       1.0, 256.0, 1.0, &Settings::threads},
   };
   return table;
 }
@@ -98,6 +106,8 @@ void validate_settings(const Settings& s) {
           "--guided-dive, --symmetry and --incumbent-cluster-cuts must be 0 or 1");
   require(s.spacing_facets == std::floor(s.spacing_facets),
           "option --spacing-facets must be an integer");
+  require(s.parallel_nodes == std::floor(s.parallel_nodes) && s.threads == std::floor(s.threads),
+          "options --parallel-nodes and --threads must be integers");
 }
 
 std::string status_name(SolveStatus s) {

@@ -1,6 +1,7 @@
-// Node selection: best bound first (ties: the oldest node), except that the search dives into
-// the best child of the node it just branched on (the dive is the search's own primal
-// heuristic: it repairs the violations one at a time by the cheapest disjunct).
+// Node selection: best bound first (ties: the oldest node), except that each of the search's
+// batch slots dives into the best child of the node it just branched on (search.cc; the dive is
+// the search's own primal heuristic: it repairs the violations one at a time by the cheapest
+// disjunct). This is the best-first part; the dives are the search's.
 #pragma once
 
 #include <queue>
@@ -12,17 +13,9 @@ namespace formbench::milp::detail {
 class NodeQueue {
  public:
   void push(double bound, long id) { heap_.push({bound, id}); }
-  // The node the next pop() returns before the heap (-1: none).
-  void set_dive(long id) { dive_ = id; }
-  bool empty() const { return dive_ < 0 && heap_.empty(); }
-  // The dive's node if set, else the best-bound node. Ids may be stale (already taken by a
-  // dive): the caller skips those.
+  bool empty() const { return heap_.empty(); }
+  // The best-bound node. Ids may be stale (already taken by a dive): the caller skips those.
   long pop() {
-    if (dive_ >= 0) {
-      const long id = dive_;
-      dive_ = -1;
-      return id;
-    }
     const long id = heap_.top().second;
     heap_.pop();
     return id;
@@ -36,7 +29,6 @@ class NodeQueue {
     }
   };
   std::priority_queue<Entry, std::vector<Entry>, Worse> heap_;
-  long dive_ = -1;
 };
 
 }  // namespace formbench::milp::detail

@@ -18,26 +18,30 @@ double round_down(const mpq_class& q) {
   return d;
 }
 
-// Folds the closed part of tightening t (safe bound piece) into the safe bound.
-void keep_part(SearchState& st, const std::vector<Decision>& dec, const Decision& t, double piece) {
-  st.safe_bound = std::min(st.safe_bound, piece);
-  if (st.s.debug_solution) {
-    std::vector<Decision> part = dec;
-    part.push_back({Decision::kColumnBound, t.i, 1 - t.j, 0, t.v});
-    debug_prune(st, part, false, piece);
+}  // namespace
+
+void keep_closed_parts(SearchState& st, const std::vector<Decision>& dec, const Tightening& t) {
+  if (!st.s.certify) return;  // no safe bounds then (the pieces are not computed)
+  for (size_t k = 0; k < t.bounds.size(); ++k) {
+    const Decision& b = t.bounds[k];
+    st.safe_bound = std::min(st.safe_bound, t.pieces[k]);
+    if (st.s.debug_solution) {
+      std::vector<Decision> part = dec;
+      part.push_back({Decision::kColumnBound, b.i, 1 - b.j, 0, b.v});
+      debug_prune(st, part, false, t.pieces[k]);
+    }
   }
 }
 
-}  // namespace
-
-std::vector<Decision> reduced_cost_tightening(SearchState& st, const std::vector<Decision>& dec,
-                                              const OpenNode& node, const LpData<double>& lp) {
+Tightening reduced_cost_tightening(const SearchState& st, const std::vector<Decision>& dec,
+                                   const OpenNode& node, const LpData<double>& lp,
+                                   IntervalRowsCache* interval_rows) {
   std::vector<Decision> out;
   const double u = st.incumbent.value;
-  if (st.s.reduced_cost_tightening == 0 || u == HUGE_VAL) return out;
+  if (st.s.reduced_cost_tightening == 0 || u == HUGE_VAL) return {};
   const double gap = u - node.bound;
-  if (!(gap > 0)) return out;
-  if (lp.empty || static_cast<Eigen::Index>(lp.rows.size()) != node.dual.size()) return out;
+  if (!(gap > 0)) return {};
+  if (lp.empty || static_cast<Eigen::Index>(lp.rows.size()) != node.dual.size()) return {};
   const std::vector<double> d = reduced_costs(lp, node.dual);
   for (int c = 0; c < lp.cols; ++c) {
     if (node.basis[c] == VarStatus::kBasic) continue;
@@ -51,19 +55,20 @@ std::vector<Decision> reduced_cost_tightening(SearchState& st, const std::vector
       if (nb > lo + 1e-9 + 1e-3 * width) out.push_back({Decision::kColumnBound, c, 1, 0, nb});
     }
   }
-  if (out.empty() || !st.s.certify) return out;
+  if (out.empty() || !st.s.certify)
+    return {out, std::vector<double>(out.size(), -HUGE_VAL)};  // no pieces
   // The safe bound of each closed part {x_c beyond the new bound}: the node's
   // Neumaier-Shcherbina bound with column c's box replaced by the closed part's, in intervals
   // when they decide, else exactly.
   const double need = u - st.prune_tolerance();
-  const IntervalBound ib = interval_bound(st.model, dec, node.dual, &st.interval_rows);
+  const IntervalBound ib = interval_bound(st.model, dec, node.dual, interval_rows);
   IntervalFlag::undecided() = false;
   // sum_down() is at most the exact sum of rows_lo and every term_lo, so sum_down() - term_lo[c],
   // rounded down, is at most the sum without column c's: one pass serves every candidate.
   const bool usable = ib.ok && !ib.empty;
   const double all = usable ? ib.sum_down() : -HUGE_VAL;
   if (usable && !IntervalFlag::undecided()) {
-    std::vector<Decision> kept;
+    Tightening kept;
     for (const Decision& t : out) {
       const int c = t.i;
       if (t.j == 0 ? ib.d[c].hi() <= 0 : ib.d[c].lo() >= 0) continue;
@@ -73,8 +78,8 @@ std::vector<Decision> reduced_cost_tightening(SearchState& st, const std::vector
       const double piece = Interval::add_down(Interval::add_down(all, -ib.term_lo[c]),
                                               Interval::min_product(ib.d[c], lo, hi));
       if (IntervalFlag::undecided() || piece < need) continue;
-      keep_part(st, dec, t, piece);
-      kept.push_back(t);
+      kept.bounds.push_back(t);
+      kept.pieces.push_back(piece);
     }
     return kept;
   }
@@ -95,7 +100,7 @@ std::vector<Decision> reduced_cost_tightening(SearchState& st, const std::vector
     total += yq * (y > 0 ? lq.row_lo[r] : lq.row_hi[r]);
   }
   for (int c = 0; c < lq.cols; ++c) total += dq[c] * (dq[c] > 0 ? lq.col_lo[c] : lq.col_hi[c]);
-  std::vector<Decision> kept;
+  Tightening kept;
   for (const Decision& t : out) {
     const int c = t.i;
     const Q& dc = dq[c];
@@ -103,8 +108,8 @@ std::vector<Decision> reduced_cost_tightening(SearchState& st, const std::vector
     const Q old_term = dc * (dc > 0 ? lq.col_lo[c] : lq.col_hi[c]);
     const double piece = round_down(total - old_term + dc * Q(t.v));
     if (piece < need) continue;
-    keep_part(st, dec, t, piece);
-    kept.push_back(t);
+    kept.bounds.push_back(t);
+    kept.pieces.push_back(piece);
   }
   return kept;
 }

@@ -15,8 +15,17 @@
 namespace formbench::milp::detail {
 
 // The kColumnBound decisions that tighten the open node (decisions dec) against the
-// incumbent; the closed parts' safe bounds are folded into st.safe_bound. lp is build_lp(dec).
-std::vector<Decision> reduced_cost_tightening(SearchState& st, const std::vector<Decision>& dec,
-                                              const OpenNode& node, const LpData<double>& lp);
+// incumbent, with the safe bound of each one's closed part. lp is build_lp(dec); interval_rows
+// the caller's cache (exact.h). Changes nothing in st: keep_closed_parts folds the parts into
+// st.safe_bound, so that the nodes of a batch can be tightened at once (search.cc).
+struct Tightening {
+  std::vector<Decision> bounds;
+  std::vector<double> pieces;  // per bound, its closed part's safe bound
+};
+Tightening reduced_cost_tightening(const SearchState& st, const std::vector<Decision>& dec,
+                                   const OpenNode& node, const LpData<double>& lp,
+                                   IntervalRowsCache* interval_rows);
+// Folds t's closed parts into st.safe_bound (and the debug-solution checks).
+void keep_closed_parts(SearchState& st, const std::vector<Decision>& dec, const Tightening& t);
 
 }  // namespace formbench::milp::detail

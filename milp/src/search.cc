@@ -2,6 +2,7 @@
 #include "search.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 
@@ -15,6 +16,7 @@
 #include "node_lp.h"
 #include "node_queue.h"
 #include "packing.h"
+#include "parallel.h"
 #include "propagation.h"
 #include "search_api.h"
 #include "symmetry.h"
@@ -39,21 +41,58 @@ long SearchState::add_record(long parent, std::vector<Decision> decisions) {
 
 namespace {
 
+// A node taken out of the open set to be branched on, and its branching (compute_branching).
+struct NodeTask {
+  long id = -1;
+  std::vector<Decision> dec;
+  std::unique_ptr<OpenNode> node;
+  Tightening tightening;       // its reduced-cost bound tightenings
+  std::vector<Decision> base;  // dec and the tightenings
+  BranchChoice choice;
+  // Per child, its safe bound when it closes whatever the batch's other nodes find (infeasible,
+  // or its bound at the incumbent the batch started with), computed with the branching; NaN:
+  // left to admit().
+  std::vector<double> child_safe;
+};
+
 class BranchAndBound {
  public:
   BranchAndBound(const Instance& inst, const Settings& s, const Clock& clock)
-      : st_(inst, s, clock) {
+      : st_(inst, s, clock),
+        pool_(static_cast<int>(s.threads)),
+        dive_(static_cast<size_t>(s.parallel_nodes), -1),
+        slot_rows_(static_cast<size_t>(s.parallel_nodes)) {
     st_.model = make_model(inst, static_cast<int>(s.spacing_facets));
+    st_.pool = &pool_;
   }
   FormationResult run();
 
  private:
   // The root LP: hull cuts, then the symmetry rows and the cluster cuts (root_basis_ kept).
   LpStatus solve_root(LpResult* lp, int* rows);
-  bool admit(long id, const std::vector<Decision>& dec, LpResult& lp, LpStatus status, int rows);
-  // Branches on the open node id (taken out of st_.open); children are queued, the best one
-  // is the dive's next node. False when the time ran out first (nothing is queued).
-  bool branch(long id, const std::vector<Decision>& dec, const OpenNode& node);
+  // safe: the node's safe bound when it closes, if already known (NaN: computed here).
+  bool admit(long id, const std::vector<Decision>& dec, LpResult& lp, LpStatus status, int rows,
+             double safe = std::nan(""));
+  // close_leaf, or the safe bound already computed (not NaN) folded in.
+  void close(const std::vector<Decision>& dec, const Eigen::VectorXd& dual, bool infeasible,
+             double safe);
+  // The tree search: batches of up to Settings::parallel_nodes nodes, each node's branching
+  // computed at once on the threads (compute_branching reads the search's state and changes
+  // none of it), then folded in, in slot order (apply_branching). A batch is a function of the
+  // state before it, so the search is the same with any number of threads; with one node per
+  // batch it is the sequential best-first search with a dive.
+  SolveStatus tree_search();
+  // The next node of batch slot `slot` (its dive's node, else the best-bound one), pruning
+  // the nodes that the incumbent closes and re-solving those that miss its cluster rows on
+  // the way. False when there is none (the queue is empty), when a new incumbent's rows must
+  // come first (slot > 0), or at a limit (*limit set: *stop says which).
+  bool take_node(int slot, NodeTask* task, bool* limit, SolveStatus* stop);
+  // The node's tightening and branching (children's LPs solved); no shared state changes.
+  void compute_branching(NodeTask* task, IntervalRowsCache* interval_rows) const;
+  // Folds the task in: the safe bounds of the tightening, the pseudocosts, the children
+  // (queued; the best one is the slot's next dive node). False when the time ran out within
+  // the node (it stays open, nothing is queued).
+  bool apply_branching(int slot, NodeTask* task);
   // The result of a search that stopped with status stop and open-node bound bound.
   FormationResult finish(SolveStatus stop, double bound);
   // The optimal-face search's LP budget: Settings::face_search_nodes, a quarter of it when
@@ -73,7 +112,12 @@ class BranchAndBound {
   void incumbent_cluster_cuts();
 
   SearchState st_;
+  WorkerPool pool_;
   NodeQueue queue_;
+  std::vector<long> dive_;  // per batch slot, its next node (-1: none)
+  // Per batch slot, the interval rows of its node's safe bounds (the tightening's closed parts,
+  // the children that close): one cache per slot, as the slots run at once.
+  std::vector<IntervalRowsCache> slot_rows_;
   Basis root_basis_;
   int root_rows_ = 0;
   // The root LP after its cuts (incumbent_cluster_cuts keeps them up to date).
@@ -176,13 +220,21 @@ void BranchAndBound::incumbent_cluster_cuts() {
                  st_.incumbent.value, added, stats.lps, before, root_bound_, st_.clock.elapsed());
 }
 
+void BranchAndBound::close(const std::vector<Decision>& dec, const Eigen::VectorXd& dual,
+                           bool infeasible, double safe) {
+  if (std::isnan(safe))
+    close_leaf(st_, dec, dual, infeasible);
+  else
+    st_.safe_bound = std::min(st_.safe_bound, safe);
+}
+
 // Registers an evaluated node: prunes it, takes it as incumbent, or keeps it open. Returns
 // true when the node stays open.
 bool BranchAndBound::admit(long id, const std::vector<Decision>& dec, LpResult& lp, LpStatus status,
-                           int rows) {
+                           int rows, double safe) {
   if (status == LpStatus::kInfeasible) {
     debug_prune(st_, dec, true, HUGE_VAL);
-    close_leaf(st_, dec, lp.row_dual, true);
+    close(dec, lp.row_dual, true, safe);
     return false;
   }
   if (status != LpStatus::kOptimal) {
@@ -191,7 +243,7 @@ bool BranchAndBound::admit(long id, const std::vector<Decision>& dec, LpResult& 
   }
   if (lp.objective >= st_.incumbent.value - st_.prune_tolerance()) {
     debug_prune(st_, dec, false, lp.objective);
-    close_leaf(st_, dec, lp.row_dual, false);
+    close(dec, lp.row_dual, false, safe);
     return false;
   }
   const std::vector<Vec2> q = targets_of(st_.model, lp.x);
@@ -215,27 +267,62 @@ bool BranchAndBound::admit(long id, const std::vector<Decision>& dec, LpResult& 
   return true;
 }
 
-bool BranchAndBound::branch(long id, const std::vector<Decision>& dec, const OpenNode& node) {
+// A child's decisions: the node's path, the child's decision, then the node's tightenings.
+std::vector<Decision> child_decisions(const NodeTask& task, const Decision& child) {
+  std::vector<Decision> d = task.dec;
+  d.push_back(child);
+  d.insert(d.end(), task.tightening.bounds.begin(), task.tightening.bounds.end());
+  return d;
+}
+
+void BranchAndBound::compute_branching(NodeTask* task, IntervalRowsCache* interval_rows) const {
+  const OpenNode& node = *task->node;
   const std::vector<Vec2> q = targets_of(st_.model, node.x);
-  const Branching first = find_violation(st_.model, dec, q, st_.s.feasibility_tolerance);
+  const Branching first = find_violation(st_.model, task->dec, q, st_.s.feasibility_tolerance);
   // The node's LP, built once for the tightening and the branching: column bounds add no rows.
-  LpData<double> lp = build_lp<double>(st_.model, dec);
-  const std::vector<Decision> tightened = reduced_cost_tightening(st_, dec, node, lp);
-  std::vector<Decision> base = dec;
-  base.insert(base.end(), tightened.begin(), tightened.end());
-  if (!tightened.empty()) rebuild_columns(st_.model, base, &lp);
-  BranchChoice choice = choose_branching(st_, base, lp, node, q, first);
-  if (choice.stopped) return false;
+  LpData<double> lp = build_lp<double>(st_.model, task->dec);
+  task->tightening = reduced_cost_tightening(st_, task->dec, node, lp, interval_rows);
+  task->base = task->dec;
+  task->base.insert(task->base.end(), task->tightening.bounds.begin(),
+                    task->tightening.bounds.end());
+  if (!task->tightening.bounds.empty()) rebuild_columns(st_.model, task->base, &lp);
+  task->choice = choose_branching(st_, task->base, lp, node, q, first);
+  // The safe bounds of the children that close in any case (the incumbent only falls), with
+  // the decisions apply_branching gives them.
+  task->child_safe.assign(task->choice.children.size(), std::nan(""));
+  if (!st_.s.certify || task->choice.stopped) return;
+  for (size_t k = 0; k < task->choice.children.size(); ++k) {
+    const ChildLp& c = task->choice.children[k];
+    const bool infeasible = c.status == LpStatus::kInfeasible;
+    if (!infeasible && !(c.status == LpStatus::kOptimal &&
+                         c.lp.objective >= st_.incumbent.value - st_.prune_tolerance()))
+      continue;
+    const std::vector<Decision> cdec = child_decisions(*task, c.decision);
+    task->child_safe[k] = infeasible
+                              ? safe_infeasibility(st_.model, cdec, c.lp.row_dual, interval_rows)
+                              : safe_bound(st_.model, cdec, c.lp.row_dual, interval_rows);
+  }
+}
+
+bool BranchAndBound::apply_branching(int slot, NodeTask* task) {
+  keep_closed_parts(st_, task->dec, task->tightening);
+  st_.lp_iterations += task->choice.lp_iterations;
+  record_observations(st_, task->choice);
+  if (task->choice.stopped) {
+    st_.open[task->id] = std::move(task->node);  // still open: its bound counts
+    return false;
+  }
+  const std::vector<Decision>& tightened = task->tightening.bounds;
   long best_child = -1;
   BasisFactor* best_factor = nullptr;
-  for (ChildLp& c : choice.children) {
+  for (size_t k = 0; k < task->choice.children.size(); ++k) {
+    ChildLp& c = task->choice.children[k];
     std::vector<Decision> own = {c.decision};
     own.insert(own.end(), tightened.begin(), tightened.end());
-    std::vector<Decision> cdec = dec;
-    cdec.insert(cdec.end(), own.begin(), own.end());
-    const long cid = st_.add_record(id, std::move(own));
+    const std::vector<Decision> cdec = child_decisions(*task, c.decision);
+    const long cid = st_.add_record(task->id, std::move(own));
     ++st_.nodes;
-    if (!admit(cid, cdec, c.lp, c.status, c.rows)) continue;
+    if (!admit(cid, cdec, c.lp, c.status, c.rows, task->child_safe[k])) continue;
     const OpenNode& on = *st_.open[cid];
     if (best_child < 0 || on.bound < st_.open[best_child]->bound - 1e-12 ||
         (on.bound <= st_.open[best_child]->bound + 1e-12 &&
@@ -247,8 +334,85 @@ bool BranchAndBound::branch(long id, const std::vector<Decision>& dec, const Ope
   }
   if (best_child >= 0 && best_factor->rows > 0)
     st_.open[best_child]->factor = std::make_unique<BasisFactor>(std::move(*best_factor));
-  queue_.set_dive(best_child);
+  dive_[slot] = best_child;
   return true;
+}
+
+bool BranchAndBound::take_node(int slot, NodeTask* task, bool* limit, SolveStatus* stop) {
+  for (;;) {
+    if (new_incumbent_) {
+      if (slot > 0) return false;  // its rows first: they change every open node's LP
+      incumbent_cluster_cuts();
+    }
+    long id = dive_[slot];
+    dive_[slot] = -1;
+    if (id < 0) {
+      if (queue_.empty()) return false;
+      id = queue_.pop();
+    }
+    if (!st_.open[id]) continue;  // taken by a dive already
+    std::vector<Decision> dec = st_.path(id);
+    if (st_.open[id]->bound >= st_.incumbent.value - st_.prune_tolerance()) {
+      debug_prune(st_, dec, false, st_.open[id]->bound);
+      close_leaf(st_, dec, st_.open[id]->dual, false);
+      st_.open[id].reset();
+      continue;
+    }
+    if (st_.out_of_time() || static_cast<double>(st_.nodes) >= st_.s.node_limit) {
+      *limit = true;
+      *stop = st_.out_of_time() ? SolveStatus::kTimeLimit : SolveStatus::kNodeLimit;
+      return false;
+    }
+    std::unique_ptr<OpenNode> node = std::move(st_.open[id]);
+    if (node->cluster_cuts < st_.model.cluster_cuts.size() &&
+        cluster_rows_hold(st_.model, node->cluster_cuts, node->x,
+                          st_.s.lp.primal_feasibility_tolerance)) {
+      // Solved before the incumbent's cluster rows came, and its point meets them: its stored
+      // basis (widened with their logicals basic) is optimal for the LP with them, the point
+      // and the bound stay. (A factor it kept is of the LP without them: choose_branching
+      // takes a factor only when its rows and basis are the node's.)
+      node->cluster_cuts = st_.model.cluster_cuts.size();
+    }
+    if (node->cluster_cuts < st_.model.cluster_cuts.size()) {
+      // Solved before the incumbent's cluster rows came and its point violates one: its LP
+      // again with them (warm, one LP), then queued by its new bound or pruned.
+      LpResult lp;
+      int rows = 0;
+      const LpStatus status = solve_node_lp(st_.model, dec, &node->basis, node->rows, st_.s.lp, &lp,
+                                            &rows, &st_.lp_iterations);
+      if (status == LpStatus::kOptimal || status == LpStatus::kInfeasible) {
+        if (admit(id, dec, lp, status, rows)) queue_.push(st_.open[id]->bound, id);
+        continue;
+      }
+      // A failed re-solve: the node is branched on with its old LP (its bound is still valid).
+    }
+    task->id = id;
+    task->dec = std::move(dec);
+    task->node = std::move(node);
+    return true;
+  }
+}
+
+SolveStatus BranchAndBound::tree_search() {
+  std::vector<NodeTask> batch;
+  for (;;) {
+    batch.clear();
+    bool limit = false;
+    SolveStatus stop = SolveStatus::kOptimal;
+    for (int slot = 0; slot < static_cast<int>(dive_.size()); ++slot) {
+      NodeTask task;
+      if (!take_node(slot, &task, &limit, &stop)) break;
+      batch.push_back(std::move(task));
+    }
+    if (batch.empty()) return stop;
+    pool_.run(static_cast<int>(batch.size()),
+              [&](int k) { compute_branching(&batch[k], &slot_rows_[k]); });
+    bool stopped = false;
+    for (size_t k = 0; k < batch.size(); ++k)
+      if (!apply_branching(static_cast<int>(k), &batch[k])) stopped = true;
+    if (stopped) return SolveStatus::kTimeLimit;
+    if (limit) return stop;
+  }
 }
 
 LpStatus BranchAndBound::solve_root(LpResult* lp, int* rows) {
@@ -318,51 +482,7 @@ FormationResult BranchAndBound::run() {
     improve_by_neighbourhoods();
     incumbent_cluster_cuts();
   }
-  SolveStatus stop = SolveStatus::kOptimal;
-  while (!queue_.empty()) {
-    if (new_incumbent_) incumbent_cluster_cuts();
-    const long id = queue_.pop();
-    if (!st_.open[id]) continue;  // taken by a dive already
-    const std::vector<Decision> dec = st_.path(id);
-    if (st_.open[id]->bound >= st_.incumbent.value - st_.prune_tolerance()) {
-      debug_prune(st_, dec, false, st_.open[id]->bound);
-      close_leaf(st_, dec, st_.open[id]->dual, false);
-      st_.open[id].reset();
-      continue;
-    }
-    if (st_.out_of_time() || static_cast<double>(st_.nodes) >= st_.s.node_limit) {
-      stop = st_.out_of_time() ? SolveStatus::kTimeLimit : SolveStatus::kNodeLimit;
-      break;
-    }
-    std::unique_ptr<OpenNode> node = std::move(st_.open[id]);
-    if (node->cluster_cuts < st_.model.cluster_cuts.size() &&
-        cluster_rows_hold(st_.model, node->cluster_cuts, node->x,
-                          st_.s.lp.primal_feasibility_tolerance)) {
-      // Solved before the incumbent's cluster rows came, and its point meets them: its stored
-      // basis (widened with their logicals basic) is optimal for the LP with them, the point
-      // and the bound stay. (A factor it kept is of the LP without them: choose_branching
-      // takes a factor only when its rows and basis are the node's.)
-      node->cluster_cuts = st_.model.cluster_cuts.size();
-    }
-    if (node->cluster_cuts < st_.model.cluster_cuts.size()) {
-      // Solved before the incumbent's cluster rows came and its point violates one: its LP
-      // again with them (warm, one LP), then queued by its new bound or pruned.
-      LpResult lp;
-      int rows = 0;
-      const LpStatus status = solve_node_lp(st_.model, dec, &node->basis, node->rows, st_.s.lp, &lp,
-                                            &rows, &st_.lp_iterations);
-      if (status == LpStatus::kOptimal || status == LpStatus::kInfeasible) {
-        if (admit(id, dec, lp, status, rows)) queue_.push(st_.open[id]->bound, id);
-        continue;
-      }
-      // A failed re-solve: the node is branched on with its old LP (its bound is still valid).
-    }
-    if (!branch(id, dec, *node)) {
-      st_.open[id] = std::move(node);  // still open: its bound counts below
-      stop = SolveStatus::kTimeLimit;
-      break;
-    }
-  }
+  const SolveStatus stop = tree_search();
   double bound = st_.incumbent.value;
   for (const auto& on : st_.open)
     if (on) bound = std::min(bound, on->bound);

@@ -7,6 +7,7 @@
 //   propagation.h   reduced-cost bound tightening at the root and at every node
 //   certification.h safe bounds of closed leaves and the exact final answer
 //   debug_solution.h the debug-solution mode's checks
+//   parallel.h      the threads that branch on a batch of nodes at once
 // search.cc ties them together in BranchAndBound::run(), a short loop.
 #pragma once
 
@@ -21,6 +22,7 @@
 #include "exact.h"
 #include "formbench/milp/formation.h"
 #include "model.h"
+#include "parallel.h"
 
 namespace formbench::milp::detail {
 
@@ -83,6 +85,10 @@ struct SearchState {
   const Instance& inst;
   const Settings& s;
   const Clock& clock;
+  // The threads of the search (parallel.h); null: one. Loops run on it compute only what the
+  // sequential search would, each iteration on its own data (tree_search's batches, the
+  // cluster bounds' searches).
+  WorkerPool* pool = nullptr;
   Model model;
   std::vector<NodeRecord> records;
   std::vector<std::unique_ptr<OpenNode>> open;

@@ -14,3 +14,5 @@ formbench_add_test(milp_search_parts_test search_parts_test.cc LIBS formbench::m
 formbench_add_test(milp_bench_milp_cli_test bench_milp_cli_test.cc LIBS formbench::milp)
 # interval_test compares the outward-rounded intervals of the safe bounds with GMP rationals.
 formbench_add_test(milp_interval_test interval_test.cc LIBS formbench::milp PkgConfig::GMPXX_TEST)
+# parallel_test: the batched tree search is the same with any number of threads.
+formbench_add_test(milp_parallel_test parallel_test.cc LIBS formbench::milp)

@@ -79,6 +79,15 @@ struct Settings {
   double incumbent_cluster_cuts = 1;
   // A constraint counts as satisfied by an LP point when violated by at most this (metres).
   double feasibility_tolerance = 1e-9;
+  // The tree search takes its open nodes in batches of this many (an integer in [1, 64]): each
+  // batch slot dives into its own node's best child, else takes the best-bound node, and the
+  // nodes of a batch are branched on at once, on `threads` threads. 1: the sequential
+  // best-first search with one dive.
+  double parallel_nodes = 1;
+  // Threads of the tree search (an integer in [1, 256]; more than parallel_nodes are idle). The
+  // answer, the tree and every count are the same with any number: only parallel_nodes shapes
+  // the search.
+  double threads = 1;
   // Exact certification (rational re-solve of the final leaf, safe bounds of every leaf).
   bool certify = true;
   // Debug-solution mode: a known optimum (targets in robot order). Every node that contains it
