@@ -71,7 +71,7 @@ struct SubNode {
 double cluster_bound(const Model& m, const std::vector<int>& robots, Vec2 lambda, long node_limit,
                      const LpSettings& lps, const std::function<bool()>& out_of_time,
                      long* lp_count, std::vector<Vec2>* best, double give_up_at, bool* gave_up,
-                     bool* limited) {
+                     bool* limited, int width, WorkerPool* pool) {
   const Model sm = cluster_model(m, robots, lambda);
   // The interval rows (a robot's hull rows, the order rows, each decision's rows) built once,
   // for every closed leaf's safe bound.
@@ -121,31 +121,70 @@ double cluster_bound(const Model& m, const std::vector<int>& robots, Vec2 lambda
     admit({}, r, status, rows);
   }
   long used = 1;
-  while (!queue.empty() && !failed && used < node_limit && !out_of_time() && upper > give_up_at) {
-    const size_t id = queue.top().second;
-    const std::vector<Decision> children = children_of(sm, nodes[id].b);
-    // A node is expanded whole or not at all (then its own bound counts, below).
-    if (used + static_cast<long>(children.size()) > node_limit) break;
-    queue.pop();
-    SubNode node = std::move(nodes[id]);
-    if (node.bound >= upper - tol) {
-      lower = std::min(lower, safe_bound(sm, node.dec, node.dual, &interval_rows));
-      continue;
-    }
-    // The node's LP is built and its basis factored once (not once per child): the children's
-    // problems extend its (ChildProblems) and start from the factor.
-    const ChildProblems problems(sm, build_lp<double>(sm, node.dec), node.dec.size());
+  // Batches of up to `width` nodes, best bound first: the nodes' children are solved at once
+  // (on pool's threads when given; each node's own LP built and its basis factored once, not
+  // once per child: the children's problems extend its, ChildProblems, and start from the
+  // factor), then admitted node by node. A node is expanded whole or not at all (then its own
+  // bound counts, below). width 1: one node at a time.
+  struct Expansion {
+    SubNode node;
+    std::vector<Decision> children;
+    std::vector<LpResult> r;
+    std::vector<LpStatus> status;
+    std::vector<int> rows;
+    long iterations = 0;
+  };
+  std::vector<Expansion> batch;
+  auto expand = [&](int k) {
+    Expansion& e = batch[static_cast<size_t>(k)];
+    const ChildProblems problems(sm, build_lp<double>(sm, e.node.dec), e.node.dec.size());
     BasisFactor f;
-    const BasisFactor* factor = factor_node(problems, node.basis, lps, &f) ? &f : nullptr;
-    for (const Decision& c : children) {
-      std::vector<Decision> cdec = node.dec;
-      cdec.push_back(c);
-      LpResult r;
-      int rows = 0;
-      const LpStatus status = solve_child_lp(problems, cdec, &node.basis, node.rows, lps, &r, &rows,
-                                             &iterations, factor);
-      ++used;
-      admit(std::move(cdec), r, status, rows);
+    const BasisFactor* factor = factor_node(problems, e.node.basis, lps, &f) ? &f : nullptr;
+    const size_t n = e.children.size();
+    e.r.resize(n);
+    e.status.resize(n);
+    e.rows.resize(n);
+    for (size_t c = 0; c < n; ++c) {
+      std::vector<Decision> cdec = e.node.dec;
+      cdec.push_back(e.children[c]);
+      e.status[c] = solve_child_lp(problems, cdec, &e.node.basis, e.node.rows, lps, &e.r[c],
+                                   &e.rows[c], &e.iterations, factor);
+    }
+  };
+  bool budget = false;  // the best open node does not fit in the LP budget
+  while (!budget && !queue.empty() && !failed && used < node_limit && !out_of_time() &&
+         upper > give_up_at) {
+    batch.clear();
+    long planned = used;
+    while (batch.size() < static_cast<size_t>(std::max(width, 1)) && !queue.empty()) {
+      const size_t id = queue.top().second;
+      std::vector<Decision> children = children_of(sm, nodes[id].b);
+      if (planned + static_cast<long>(children.size()) > node_limit) {
+        budget = true;
+        break;
+      }
+      queue.pop();
+      SubNode node = std::move(nodes[id]);
+      if (node.bound >= upper - tol) {
+        lower = std::min(lower, safe_bound(sm, node.dec, node.dual, &interval_rows));
+        if (out_of_time()) break;
+        continue;
+      }
+      planned += static_cast<long>(children.size());
+      batch.push_back({std::move(node), std::move(children), {}, {}, {}, 0});
+    }
+    if (pool && batch.size() > 1)
+      pool->run(static_cast<int>(batch.size()), expand);
+    else
+      for (size_t k = 0; k < batch.size(); ++k) expand(static_cast<int>(k));
+    for (Expansion& e : batch) {
+      iterations += e.iterations;
+      for (size_t c = 0; c < e.children.size(); ++c) {
+        std::vector<Decision> cdec = e.node.dec;
+        cdec.push_back(e.children[c]);
+        ++used;
+        admit(std::move(cdec), e.r[c], e.status[c], e.rows[c]);
+      }
     }
   }
   if (gave_up) *gave_up = upper <= give_up_at;
@@ -216,8 +255,8 @@ double cluster_value(const Model& m, const std::vector<int>& robots, Vec2 lambda
 // z_C(lambda) through a cache: the rounds meet the same clusters at the same duals again (the
 // duals rarely move), and the search is the cost. The searches a loop over clusters will ask
 // for can be run beforehand on the search's threads (prefetch): each is a function of its
-// cluster, lambda and budget alone (cluster_model holds no cut rows), so get() answers the
-// same either way.
+// cluster, lambda, budget and Settings::parallel_nodes alone (cluster_model holds no cut rows),
+// so get() answers the same either way.
 class ClusterBounds {
  public:
   using Entry = ClusterBoundCache::Entry;
@@ -260,15 +299,19 @@ class ClusterBounds {
     return p != prefetched_.end() ? &p->second.entry : nullptr;
   }
   // Runs the requests that get() would search, on the search's threads, for get() to take.
+  // Only with one node per batch: with more, each search expands its batches on the threads
+  // itself, which pays more here (a round's or an incumbent's cost is mostly one cluster's
+  // search; scene N = 20 seed 7 at W = 2, T = 2: 0.154 s with the searches prefetched, 0.127 s
+  // with them batched).
   void prefetch(const std::vector<Request>& requests) {
-    if (!st_.pool || st_.pool->threads() < 2) return;
+    if (!st_.pool || st_.pool->threads() < 2 || st_.s.parallel_nodes > 1) return;
     std::vector<const Request*> todo;
     std::set<PrefetchKey> seen;
     for (const Request& r : requests)
       if (!known(r) && seen.insert(prefetch_key(r)).second) todo.push_back(&r);
     if (todo.size() < 2) return;  // get() searches it as soon
     std::vector<Search> out(todo.size());
-    st_.pool->run(static_cast<int>(todo.size()), [&](int k) { out[k] = search(*todo[k]); });
+    st_.pool->run(static_cast<int>(todo.size()), [&](int k) { out[k] = search(*todo[k], true); });
     for (size_t k = 0; k < todo.size(); ++k)
       prefetched_.emplace(prefetch_key(*todo[k]), std::move(out[k]));
   }
@@ -287,13 +330,15 @@ class ClusterBounds {
   PrefetchKey prefetch_key(const Request& r) const {
     return {r.robots, r.lambda.x, r.lambda.y, node_limit_ * r.scale, r.give_up_at};
   }
-  // The cluster's own search (reads st_ only: safe on any thread).
-  Search search(const Request& r) const {
+  // The cluster's own search (reads st_ only: safe on any thread), with Settings::parallel_nodes
+  // nodes at once, on the search's threads unless it runs on one of them already (prefetch:
+  // the pool runs one loop at a time).
+  Search search(const Request& r, bool on_pool = false) const {
     Search s;
     s.entry.z = cluster_bound(
         st_.model, r.robots, r.lambda, node_limit_ * r.scale, st_.s.lp,
         [this] { return st_.out_of_time(); }, &s.lps, &s.entry.best, r.give_up_at, &s.gave_up,
-        &s.entry.limited);
+        &s.entry.limited, static_cast<int>(st_.s.parallel_nodes), on_pool ? nullptr : st_.pool);
     return s;
   }
 

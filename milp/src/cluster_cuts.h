@@ -23,6 +23,7 @@
 #include <tuple>
 #include <vector>
 
+#include "parallel.h"
 #include "search.h"
 
 namespace formbench::milp::detail {
@@ -82,10 +83,12 @@ bool cluster_rows_hold(const Model& m, size_t from, const Eigen::VectorXd& x, do
 // once it has a placement of value at most give_up_at (*gave_up: then z_C <= give_up_at anyway).
 // *limited: it stopped at node_limit LPs or at the time limit with nodes left open (a larger
 // budget could raise z_C), not by giving up, by failing or with its whole tree searched.
+// width: the nodes expanded at once (Settings::parallel_nodes; 1: one at a time), on pool's
+// threads when given; the search is the same with or without pool.
 double cluster_bound(const Model& m, const std::vector<int>& robots, Vec2 lambda, long node_limit,
                      const LpSettings& lps, const std::function<bool()>& out_of_time,
                      long* lp_count, std::vector<Vec2>* best = nullptr,
                      double give_up_at = -HUGE_VAL, bool* gave_up = nullptr,
-                     bool* limited = nullptr);
+                     bool* limited = nullptr, int width = 1, WorkerPool* pool = nullptr);
 
 }  // namespace formbench::milp::detail

@@ -3,7 +3,7 @@
 // number of threads (SPEC's determinism rule), one node per batch must be the sequential
 // search, and a batched search must prove the sequential search's optimum, certified. The
 // worker pool itself: every index of a loop exactly once, over many loops, and exceptions
-// carried to the caller.
+// carried to the caller; a cluster's own search in batches, the same on any threads.
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -16,6 +16,8 @@
 #include "formbench/lib/scene.h"
 #include "formbench/milp/formation.h"
 #include "formbench/milp/instances.h"
+#include "milp/src/cluster_cuts.h"
+#include "milp/src/model.h"
 #include "milp/src/parallel.h"
 #include "tests/milp/feasibility_checker_test_helper.h"
 
@@ -66,6 +68,62 @@ TEST(WorkerPool, CarriesAnExceptionToTheCaller) {
   EXPECT_EQ(ran.load(), 6);                     // the other calls still ran
   pool.run(4, [&](int) { ran.fetch_add(1); });  // and the pool still works
   EXPECT_EQ(ran.load(), 10);
+}
+
+// A cluster's own search expanded in batches (cluster_bound's width, Settings::parallel_nodes):
+// the same search on the pool's threads as on one, a bound no higher than the whole search's
+// (width 1), the same bound when the whole tree is searched, and a placement that reaches it.
+TEST(ParallelSearch, ClusterSearchesInBatchesAreTheSameOnAnyThreads) {
+  const auto never = [] { return false; };
+  WorkerPool pool(2);
+  int limited_searches = 0, trees = 0;
+  for (int e = 1; e <= 5; ++e) {
+    const Instance inst = scene_instance(generate_scene(static_cast<Env>(e), 8, 1));
+    const detail::Model m = detail::make_model(inst);
+    const Vec2 lambda{0.3, -0.2};
+    for (int i = 0; i + 3 < m.n; i += 2) {
+      const std::vector<int> c = {i, i + 1, i + 2, i + 3};
+      long whole_lps = 0;
+      std::vector<Vec2> whole_best;
+      const double whole = detail::cluster_bound(m, c, lambda, 100000, default_lp_settings(), never,
+                                                 &whole_lps, &whole_best);
+      if (whole_lps <= 8) continue;
+      ++trees;
+      for (long budget : {100000L, whole_lps / 2}) {
+        for (int width : {2, 3}) {
+          SCOPED_TRACE("E" + std::to_string(e) + " robots from " + std::to_string(i) + ", width " +
+                       std::to_string(width) + ", budget " + std::to_string(budget));
+          long lps1 = 0, lps2 = 0;
+          std::vector<Vec2> best1, best2;
+          bool lim1 = false, lim2 = false, gave1 = false, gave2 = false;
+          const double z1 =
+              detail::cluster_bound(m, c, lambda, budget, default_lp_settings(), never, &lps1,
+                                    &best1, -HUGE_VAL, &gave1, &lim1, width, nullptr);
+          const double z2 =
+              detail::cluster_bound(m, c, lambda, budget, default_lp_settings(), never, &lps2,
+                                    &best2, -HUGE_VAL, &gave2, &lim2, width, &pool);
+          EXPECT_EQ(z1, z2);
+          EXPECT_EQ(lps1, lps2);
+          EXPECT_EQ(lim1, lim2);
+          EXPECT_EQ(best1.size(), best2.size());
+          for (size_t k = 0; k < best1.size() && k < best2.size(); ++k) {
+            EXPECT_EQ(best1[k].x, best2[k].x);
+            EXPECT_EQ(best1[k].y, best2[k].y);
+          }
+          EXPECT_LE(lps1, budget);
+          EXPECT_LE(z1, whole + 1e-7);
+          if (budget == 100000) {
+            EXPECT_FALSE(lim1);
+            EXPECT_NEAR(z1, whole, 1e-7);
+          } else {
+            limited_searches += lim1;
+          }
+        }
+      }
+    }
+  }
+  EXPECT_GE(trees, 5);
+  EXPECT_GT(limited_searches, 0);
 }
 
 // bench-milp's class "scene": E1..E5 in turn over the seeds.
