@@ -18,6 +18,9 @@ void cpu_relax() {
 // few tens of microseconds, and waking a sleeping thread takes about as long as a child LP.
 constexpr std::chrono::microseconds kSpinFor{200};
 
+// Whether this thread is inside a loop's call (a nested run() runs inline).
+thread_local bool in_loop = false;
+
 }  // namespace
 
 WorkerPool::WorkerPool(int threads) {
@@ -43,8 +46,11 @@ void WorkerPool::work(std::uint32_t gen, const std::function<void(int)>* fn, int
     if (k >= static_cast<std::uint32_t>(n)) return;
     if (!state_.compare_exchange_weak(v, v + 1)) continue;
     try {
+      in_loop = true;
       (*fn)(static_cast<int>(k));
+      in_loop = false;
     } catch (...) {
+      in_loop = false;
       std::lock_guard<std::mutex> lock(mutex_);
       if (!error_) error_ = std::current_exception();
     }
@@ -79,7 +85,7 @@ void WorkerPool::worker_main() {
 }
 
 void WorkerPool::run(int n, const std::function<void(int)>& fn) {
-  if (workers_.empty() || n <= 1) {
+  if (workers_.empty() || n <= 1 || in_loop) {
     for (int k = 0; k < n; ++k) fn(k);
     return;
   }

@@ -32,7 +32,7 @@ class WorkerPool {
 
   // Runs fn(k) for every k in [0, n) on the calling thread and the workers; returns when every
   // call has returned. An exception thrown by a call is rethrown here (the first one; the other
-  // calls still run). Not reentrant: fn must not call run() on the same pool.
+  // calls still run). A run() inside a call (on any pool) runs its loop on that thread alone.
   void run(int n, const std::function<void(int)>& fn);
 
  private:

@@ -56,6 +56,20 @@ TEST(WorkerPool, UsesItsThreadsAndSleepsBetweenLoops) {
   }
 }
 
+TEST(WorkerPool, ANestedLoopRunsOnItsCallersThread) {
+  WorkerPool pool(2);
+  std::atomic<int> inner{0}, moved{0};
+  pool.run(4, [&](int) {
+    const auto me = std::this_thread::get_id();
+    pool.run(3, [&](int) {
+      inner.fetch_add(1);
+      if (std::this_thread::get_id() != me) moved.fetch_add(1);
+    });
+  });
+  EXPECT_EQ(inner.load(), 12);
+  EXPECT_EQ(moved.load(), 0);
+}
+
 TEST(WorkerPool, CarriesAnExceptionToTheCaller) {
   WorkerPool pool(2);
   std::atomic<int> ran{0};
