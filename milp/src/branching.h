@@ -95,9 +95,9 @@ double estimated_subtrees(const SearchState& st, const OpenNode& node,
 // base_lp is build_lp(base).
 struct PseudocostObservation {
   std::uint64_t key;  // the candidate's
-  // Per child: its bound rise over the node per unit of the candidate's violation (feasible
-  // children), or infeasible.
-  std::vector<std::pair<bool, double>> children;  // (infeasible, rise)
+  // Per child: (true, 0) infeasible; (false, rise) its bound rise over the node per unit of the
+  // candidate's violation; (false, NaN) neither optimal nor infeasible (not counted).
+  std::vector<std::pair<bool, double>> children;
 };
 struct BranchChoice {
   Branching b;
