@@ -111,3 +111,17 @@ def test_to_dict_is_json_serialisable():
     d = fb.closest_balanced_formation(inst).to_dict()
     d["targets"] = d["targets"].tolist()
     json.dumps(d)
+
+
+def test_parallel_search_is_the_same_with_any_threads():
+    # A scene with a tree (scene N = 15 seed 4 of bench-milp: E4, 2261 nodes sequentially).
+    inst = fb.generate_scene("E4", 15, 4).to_instance()
+    one = fb.closest_balanced_formation(inst, parallel_nodes=2, threads=1)
+    two = fb.closest_balanced_formation(inst, parallel_nodes=2, threads=2)
+    assert one.status == two.status == "optimal" and one.certified and two.certified
+    assert (one.nodes, one.objective, one.safe_bound) == (two.nodes, two.objective, two.safe_bound)
+    assert one.nodes > 100
+    seq = fb.closest_balanced_formation(inst)
+    assert abs(seq.objective - one.objective) <= 1e-8 * (1 + seq.objective)
+    with pytest.raises(ValueError, match="threads"):
+        fb.closest_balanced_formation(inst, threads=0)
