@@ -129,6 +129,7 @@ double cluster_bound(const Model& m, const std::vector<int>& robots, Vec2 lambda
   struct Expansion {
     SubNode node;
     std::vector<Decision> children;
+    std::vector<std::vector<Decision>> decisions;  // per child: the node's, then its own
     std::vector<LpResult> r;
     std::vector<LpStatus> status;
     std::vector<int> rows;
@@ -141,14 +142,15 @@ double cluster_bound(const Model& m, const std::vector<int>& robots, Vec2 lambda
     BasisFactor f;
     const BasisFactor* factor = factor_node(problems, e.node.basis, lps, &f) ? &f : nullptr;
     const size_t n = e.children.size();
+    e.decisions.resize(n);
     e.r.resize(n);
     e.status.resize(n);
     e.rows.resize(n);
     for (size_t c = 0; c < n; ++c) {
-      std::vector<Decision> cdec = e.node.dec;
-      cdec.push_back(e.children[c]);
-      e.status[c] = solve_child_lp(problems, cdec, &e.node.basis, e.node.rows, lps, &e.r[c],
-                                   &e.rows[c], &e.iterations, factor);
+      e.decisions[c] = e.node.dec;
+      e.decisions[c].push_back(e.children[c]);
+      e.status[c] = solve_child_lp(problems, e.decisions[c], &e.node.basis, e.node.rows, lps,
+                                   &e.r[c], &e.rows[c], &e.iterations, factor);
     }
   };
   bool budget = false;  // the best open node does not fit in the LP budget
@@ -171,7 +173,7 @@ double cluster_bound(const Model& m, const std::vector<int>& robots, Vec2 lambda
         continue;
       }
       planned += static_cast<long>(children.size());
-      batch.push_back({std::move(node), std::move(children), {}, {}, {}, 0});
+      batch.push_back({std::move(node), std::move(children), {}, {}, {}, {}, 0});
     }
     if (pool && batch.size() > 1)
       pool->run(static_cast<int>(batch.size()), expand);
@@ -180,10 +182,8 @@ double cluster_bound(const Model& m, const std::vector<int>& robots, Vec2 lambda
     for (Expansion& e : batch) {
       iterations += e.iterations;
       for (size_t c = 0; c < e.children.size(); ++c) {
-        std::vector<Decision> cdec = e.node.dec;
-        cdec.push_back(e.children[c]);
         ++used;
-        admit(std::move(cdec), e.r[c], e.status[c], e.rows[c]);
+        admit(std::move(e.decisions[c]), e.r[c], e.status[c], e.rows[c]);
       }
     }
   }

@@ -46,8 +46,7 @@ struct NodeTask {
   long id = -1;
   std::vector<Decision> dec;
   std::unique_ptr<OpenNode> node;
-  Tightening tightening;       // its reduced-cost bound tightenings
-  std::vector<Decision> base;  // dec and the tightenings
+  Tightening tightening;  // its reduced-cost bound tightenings
   BranchChoice choice;
   // Per child, its safe bound when it closes whatever the batch's other nodes find (infeasible,
   // or its bound at the incumbent the batch started with), computed with the branching; NaN:
@@ -267,11 +266,18 @@ bool BranchAndBound::admit(long id, const std::vector<Decision>& dec, LpResult& 
   return true;
 }
 
-// A child's decisions: the node's path, the child's decision, then the node's tightenings.
-std::vector<Decision> child_decisions(const NodeTask& task, const Decision& child) {
+// A child's own decisions (its node record's): the child's decision, then the node's
+// tightenings.
+std::vector<Decision> own_decisions(const NodeTask& task, const Decision& child) {
+  std::vector<Decision> own = {child};
+  own.insert(own.end(), task.tightening.bounds.begin(), task.tightening.bounds.end());
+  return own;
+}
+
+// A child's decisions: the node's path, then the child's own.
+std::vector<Decision> child_decisions(const NodeTask& task, const std::vector<Decision>& own) {
   std::vector<Decision> d = task.dec;
-  d.push_back(child);
-  d.insert(d.end(), task.tightening.bounds.begin(), task.tightening.bounds.end());
+  d.insert(d.end(), own.begin(), own.end());
   return d;
 }
 
@@ -282,11 +288,10 @@ void BranchAndBound::compute_branching(NodeTask* task, IntervalRowsCache* interv
   // The node's LP, built once for the tightening and the branching: column bounds add no rows.
   LpData<double> lp = build_lp<double>(st_.model, task->dec);
   task->tightening = reduced_cost_tightening(st_, task->dec, node, lp, interval_rows);
-  task->base = task->dec;
-  task->base.insert(task->base.end(), task->tightening.bounds.begin(),
-                    task->tightening.bounds.end());
-  if (!task->tightening.bounds.empty()) rebuild_columns(st_.model, task->base, &lp);
-  task->choice = choose_branching(st_, task->base, lp, node, q, first);
+  std::vector<Decision> base = task->dec;  // with the tightenings
+  base.insert(base.end(), task->tightening.bounds.begin(), task->tightening.bounds.end());
+  if (!task->tightening.bounds.empty()) rebuild_columns(st_.model, base, &lp);
+  task->choice = choose_branching(st_, base, lp, node, q, first);
   // The safe bounds of the children that close in any case (the incumbent only falls), with
   // the decisions apply_branching gives them.
   task->child_safe.assign(task->choice.children.size(), std::nan(""));
@@ -297,7 +302,7 @@ void BranchAndBound::compute_branching(NodeTask* task, IntervalRowsCache* interv
     if (!infeasible && !(c.status == LpStatus::kOptimal &&
                          c.lp.objective >= st_.incumbent.value - st_.prune_tolerance()))
       continue;
-    const std::vector<Decision> cdec = child_decisions(*task, c.decision);
+    const std::vector<Decision> cdec = child_decisions(*task, own_decisions(*task, c.decision));
     task->child_safe[k] = infeasible
                               ? safe_infeasibility(st_.model, cdec, c.lp.row_dual, interval_rows)
                               : safe_bound(st_.model, cdec, c.lp.row_dual, interval_rows);
@@ -312,14 +317,12 @@ bool BranchAndBound::apply_branching(int slot, NodeTask* task) {
     st_.open[task->id] = std::move(task->node);  // still open: its bound counts
     return false;
   }
-  const std::vector<Decision>& tightened = task->tightening.bounds;
   long best_child = -1;
   BasisFactor* best_factor = nullptr;
   for (size_t k = 0; k < task->choice.children.size(); ++k) {
     ChildLp& c = task->choice.children[k];
-    std::vector<Decision> own = {c.decision};
-    own.insert(own.end(), tightened.begin(), tightened.end());
-    const std::vector<Decision> cdec = child_decisions(*task, c.decision);
+    std::vector<Decision> own = own_decisions(*task, c.decision);
+    const std::vector<Decision> cdec = child_decisions(*task, own);
     const long cid = st_.add_record(task->id, std::move(own));
     ++st_.nodes;
     if (!admit(cid, cdec, c.lp, c.status, c.rows, task->child_safe[k])) continue;
